@@ -397,7 +397,8 @@ def cmd_run_both(args: argparse.Namespace) -> int:
             folder = RunFolder.create(out, "run-both", case.name, models,
                                       args.checkpoint_every, args.times)
             if nml is not None:
-                sph.write_namelist(nml, out)  # so that resume can start the SPH half from it
+                # so that resume can start the SPH half from it
+                cases.write_namelist(nml, out / "sph.nml")
             if match is not None:
                 matching.write(match, out)
                 log.say(_match_line(match))

@@ -118,13 +118,14 @@ def find_case(case: str | os.PathLike[str] | Case) -> Case:
 def parse_overrides(overrides: Overrides, model: str) -> dict[str, dict[str, Any]]:
     """Overrides for one model, as group -> key -> value.
 
-    Accepts a mapping (already group -> key -> value) or strings ``group.key=value``
-    and ``model.group.key=value``; a string naming another model is an error.
+    Accepts a mapping, group -> key -> value or flat ``{"group.key": value}`` (also
+    ``"model.group.key"``), or strings ``group.key=value`` and ``model.group.key=value``;
+    a string or key naming another model is an error.
     """
     if overrides is None:
         return {}
     if isinstance(overrides, Mapping):
-        return {str(g).lower(): dict(e) for g, e in overrides.items()}
+        return _mapping_overrides(overrides, model)
     if isinstance(overrides, str):
         overrides = [overrides]
     out: dict[str, dict[str, Any]] = {}
@@ -136,6 +137,23 @@ def parse_overrides(overrides: Overrides, model: str) -> dict[str, dict[str, Any
                 f"group.key=value or {model}.group.key=value"
             )
         out.setdefault(group, {})[key] = _unquote(value)
+    return out
+
+
+def _mapping_overrides(overrides: Mapping[str, Any], model: str) -> dict[str, dict[str, Any]]:
+    out: dict[str, dict[str, Any]] = {}
+    for k, v in overrides.items():
+        if isinstance(v, Mapping):
+            out.setdefault(str(k).lower(), {}).update({str(kk).lower(): vv
+                                                       for kk, vv in v.items()})
+            continue
+        parts = str(k).lower().split(".")
+        if len(parts) == 3 and parts[0] == model:
+            parts = parts[1:]
+        if len(parts) != 2:
+            raise CaseError(f"{model}: override {k!r} must look like group.key "
+                            f"(or {model}.group.key)")
+        out.setdefault(parts[0], {})[parts[1]] = v
     return out
 
 
@@ -314,12 +332,33 @@ def load(
     overrides: Overrides = None,
 ) -> tuple[Case, dict[str, dict[str, Any]]]:
     """The case and its validated namelist for one model, overrides applied."""
+    c, raw = read_case(case, model, overrides)
+    return c, config.validate(raw, schema, model)
+
+
+def namelist_file(case: str | os.PathLike[str] | Case, model: str) -> tuple[Case, Path]:
+    """The case and the namelist file of one model: a case name (``name@variant``), a
+    case folder, or a namelist file itself (its folder is then the case folder)."""
+    if not isinstance(case, Case):
+        path = Path(os.fspath(case)).expanduser()
+        if path.suffix == ".nml" and path.is_file():
+            folder = path.resolve().parent
+            return Case(folder.name, folder), path
     c = find_case(case)
     path = c.namelist_path(model)
     if not path.is_file():
         raise CaseError(f"case {c.name!r} has no {model} namelist ({path})")
-    raw = config.apply_overrides(read_namelist(path), parse_overrides(overrides, model))
-    return c, config.validate(raw, schema, model)
+    return c, path
+
+
+def read_case(
+    case: str | os.PathLike[str] | Case,
+    model: str,
+    overrides: Overrides = None,
+) -> tuple[Case, dict[str, dict[str, Any]]]:
+    """The case and its raw namelist for one model, overrides laid on top (not validated)."""
+    c, path = namelist_file(case, model)
+    return c, config.apply_overrides(read_namelist(path), parse_overrides(overrides, model))
 
 
 def namelist_text(nml: Mapping[str, Mapping[str, Any]]) -> str:

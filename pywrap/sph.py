@@ -29,13 +29,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import f90nml
 import numpy as np
 import xarray as xr
 
-from . import __version__, checkpoint, probes
+from . import __version__, cases, checkpoint, probes
 from . import io as pio
-from .cases import read_namelist
 from .config import apply_overrides, validate
 from .errors import CaseError, SolverError, check_fortran
 from .limits import check_sph
@@ -59,7 +57,6 @@ from .sph_config import (
 )
 from .sph_geometry import FLUID, REMOVED, Particles, bed_height, build_particles
 
-CASES_DIR = Path(__file__).resolve().parent.parent / "cases"
 MODEL = "sph"
 _ETA_DOC = {
     "top": "top of the highest fluid particle with enough neighbours near each x",
@@ -80,41 +77,26 @@ def _api():
 # ----------------------------------------------------------------------------- namelist
 
 
-def find_case(case: str | Path) -> Path:
-    """Path of a case's sph.nml: a case name under cases/, a folder, or the file itself."""
-    p = Path(case)
-    candidates = [p, p / "sph.nml", CASES_DIR / str(case) / "sph.nml"]
-    for c in candidates:
-        if c.is_file():
-            return c
-    raise CaseError(f"sph: no sph.nml found for case {str(case)!r} (looked in "
-                    + ", ".join(str(c) for c in candidates) + ")")
+def load_namelist(case: str | Path | cases.Case | Mapping[str, Any],
+                  overrides: cases.Overrides | Mapping[str, Any] = None
+                  ) -> dict[str, dict[str, Any]]:
+    """Read (or take) a case namelist, lay overrides on top, validate it fully.
+
+    case: a case name (``name@variant``), a case folder, an sph.nml file (pywrap.cases) or
+    a namelist mapping; overrides as pywrap.cases.parse_overrides takes them."""
+    return load_case(case, overrides)[1]
 
 
-def _nested_overrides(overrides: Mapping[str, Any] | None) -> dict[str, dict[str, Any]]:
-    """Accept {'group': {'key': v}} or {'group.key': v} (or 'sph.group.key')."""
-    out: dict[str, dict[str, Any]] = {}
-    for k, v in (overrides or {}).items():
-        if isinstance(v, Mapping):
-            out.setdefault(k.lower(), {}).update({kk.lower(): vv for kk, vv in v.items()})
-            continue
-        parts = k.lower().split(".")
-        if len(parts) == 3 and parts[0] == MODEL:
-            parts = parts[1:]
-        if len(parts) != 2:
-            raise CaseError(f"sph: override {k!r} must look like group.key")
-        out.setdefault(parts[0], {})[parts[1]] = v
-    return out
-
-
-def load_namelist(case: str | Path | Mapping[str, Any],
-                  overrides: Mapping[str, Any] | None = None) -> dict[str, dict[str, Any]]:
-    """Read (or take) a case namelist, lay overrides on top, validate it fully."""
+def load_case(case: str | Path | cases.Case | Mapping[str, Any],
+              overrides: cases.Overrides | Mapping[str, Any] = None,
+              t_end: float | None = None) -> tuple[cases.Case, dict[str, dict[str, Any]]]:
+    """The case and its validated namelist, overrides and t_end applied (CaseError)."""
     if isinstance(case, Mapping):
-        raw = {g: dict(v) for g, v in case.items()}
+        c = cases.Case("namelist", Path.cwd())
+        raw = apply_overrides({g: dict(v) for g, v in case.items()},
+                              cases.parse_overrides(overrides, MODEL))
     else:
-        raw = read_namelist(find_case(case))  # duplicates and stray text refused
-    raw = apply_overrides(raw, _nested_overrides(overrides))
+        c, raw = cases.read_case(case, MODEL, overrides)  # duplicates and stray text refused
     default_viscosity(raw)
     nml = validate(raw, SPH_SCHEMA, MODEL)
     check_case(nml)
@@ -122,7 +104,10 @@ def load_namelist(case: str | Path | Mapping[str, Any],
     check_sph(nml)  # a finite initial state at rest, gauges in the tank (pywrap.limits)
     _derive(nml)
     _resolution_warning(nml)
-    return nml
+    if t_end is not None:
+        nml["output"]["t_end"] = SPH_SCHEMA["output"]["t_end"].coerce(
+            "sph output.t_end (--t-end)", t_end)
+    return c, nml
 
 
 def _resolution_warning(nml: dict[str, dict[str, Any]]) -> None:
@@ -193,11 +178,6 @@ def wavemaker_transfer(kind: str, period: float, depth: float, hinge_depth: floa
     if kind == "piston":
         return base * math.sinh(kd)
     return base * (math.sinh(kd) - (math.cosh(kd) - 1.0) / (k * (depth + hinge_depth)))
-
-
-def namelist_text(nml: Mapping[str, Mapping[str, Any]]) -> str:
-    """The namelist in f90nml format (what is saved beside the results)."""
-    return str(f90nml.Namelist({g: dict(v) for g, v in nml.items()}))
 
 
 # ------------------------------------------------------------------------------- options
@@ -564,7 +544,7 @@ class _Recorder:
             "source": "pywrap SPH model (SPHysics-style 2D weakly compressible SPH)",
             "pywrap_version": __version__,
             "date_created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-            "namelist": namelist_text(nml),
+            "namelist": cases.namelist_text(nml),
             "status": status,
             "still_water_level": nml["geometry"]["still_water_level"],
             "sound_speed": sound_speed(nml),
@@ -624,11 +604,6 @@ class Run:
         return cls(nml, state, rec)
 
 
-def write_namelist(nml: dict[str, dict[str, Any]], out_dir: Path) -> None:
-    """Save the namelist of a run as out_dir/sph.nml (atomically)."""
-    pio.write_text(Path(out_dir) / "sph.nml", namelist_text(nml))
-
-
 def run(case: str | Path, overrides: dict | None = None, t_end: float | None = None,
         out_dir: Path | None = None,
         progress: bool | Callable[[float, float, int], None] | None = None,
@@ -644,10 +619,7 @@ def run(case: str | Path, overrides: dict | None = None, t_end: float | None = N
     on checkpoints, the status file and stopping on SIGINT/SIGTERM (RunInterruptedError);
     run_folder: the run folder of a command running several models (run-both).
     """
-    nml = load_namelist(case, overrides)
-    if t_end is not None:
-        nml["output"]["t_end"] = SPH_SCHEMA["output"]["t_end"].coerce(
-            "sph output.t_end (--t-end)", t_end)
+    c, nml = load_case(case, overrides, t_end)
     state = initial_state(nml)
     if out_dir is not None:
         out_dir = pio.prepare_output(out_dir, MODEL, overwrite=True)  # writable, else refused
@@ -655,11 +627,9 @@ def run(case: str | Path, overrides: dict | None = None, t_end: float | None = N
         if out_dir is not None:
             if run_folder is None:
                 start_fresh(out_dir, [MODEL])  # an earlier run's state is moved aside
-            write_namelist(nml, out_dir)
+            cases.write_namelist(nml, out_dir / f"{MODEL}.nml")
             if run_folder is None and checkpoint_every is not None:
-                p = Path("namelist" if isinstance(case, Mapping) else case)
-                name = p.parent.name if p.suffix == ".nml" else p.name
-                run_folder = RunFolder.create(out_dir, "run-sph", name, [MODEL],
+                run_folder = RunFolder.create(out_dir, "run-sph", c.name, [MODEL],
                                               checkpoint_every)
         return simulate(nml, state, out_dir=out_dir, progress=progress, run_folder=run_folder)
 
@@ -675,7 +645,7 @@ def resume(out_dir: str | Path, t_end: float | None = None,
     r = checkpoint_to_resume(out, MODEL, t_end, say, restore=Run.restore).restored
     if t_end is not None:
         r.nml["output"]["t_end"] = float(t_end)
-    write_namelist(r.nml, out)
+    cases.write_namelist(r.nml, out / f"{MODEL}.nml")
     folder = run_folder if run_folder is not None else RunFolder.open(out)
     return simulate(r.nml, r.state, out_dir=out, progress=progress, run_folder=folder,
                     recorder=r.rec)

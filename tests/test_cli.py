@@ -63,7 +63,7 @@ def test_every_case_validates(name: str, model: str, tmp_path: Path) -> None:
         nml = sph.load_namelist(name)
         n = sph.count_particles(nml)
         assert n["fluid"] > 0 and n["fixed"] > 0 and n["removed"] == 0
-        sph.write_namelist(nml, tmp_path)
+        cases.write_namelist(nml, tmp_path / "sph.nml")
         assert sph.load_namelist(tmp_path / "sph.nml") == nml
 
 

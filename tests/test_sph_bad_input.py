@@ -4,10 +4,13 @@ before any time stepping; the interpreter survives and a good run still works af
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from pywrap import sph
+from pywrap import cases, sph
 from pywrap.errors import CaseError
 
 BAD = [
@@ -56,8 +59,27 @@ def test_bad_t_end() -> None:
 
 
 def test_unknown_case() -> None:
-    with pytest.raises(CaseError, match="no sph.nml"):
+    with pytest.raises(CaseError, match="'no_such_case' is unknown"):
         sph.run("no_such_case", progress=False)
+
+
+def test_case_by_name_from_an_installed_package(tmp_path, monkeypatch) -> None:
+    """sph.run finds a case by name through pywrap.cases, as an installed (non-editable)
+    pywrap holds them: in pywrap/data/cases beside the package, not in a cases/ folder of a
+    checkout, and whatever the working directory is."""
+    pkg = tmp_path / "site-packages" / "pywrap"
+    shutil.copytree(Path(cases.__file__).parent.parent / "cases" / "still_tank",
+                    pkg / "data" / "cases" / "installed_tank")
+    monkeypatch.setattr(cases, "_PACKAGE_DIR", pkg)  # no checkout beside it
+    monkeypatch.delenv("PYWRAP_CASES", raising=False)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    assert [c.name for c in cases.list_cases()] == ["installed_tank"]
+    ds = sph.run("installed_tank", t_end=0.01, progress=False)
+    assert float(ds.time[-1]) == pytest.approx(0.01)
+    with pytest.raises(CaseError, match="'still_tank' is unknown"):
+        sph.run("still_tank", progress=False)  # only the installed cases are seen
 
 
 def test_interpreter_survives(tmp_path) -> None:
