@@ -18,30 +18,13 @@ from typing import Any
 from . import __version__, boussinesq, cases, checkpoint, limits, matching
 from . import io as pio
 from .errors import CaseError, PywrapError, RunInterruptedError, SolverError
-from .progress import JobProgress, Progress
+from .progress import JobProgress, ProgressLine
 from .runfolder import RunFolder, describe, hold, process_state, start_fresh
 from .session import stop_on_signals
 
 DEFAULT_CASE = "plane_beach"
 DEFAULT_CHECKPOINT_EVERY = 60.0  # s of wall time
 T_END_MAX = 1.0e6  # s: the longest --t-end (the schemas' bound of t_end)
-
-
-class ProgressLine:
-    """The boussinesq.run progress callback drawing pywrap.progress.Progress (stderr)."""
-
-    def __init__(self, label: str, enabled: bool | None = None) -> None:
-        self.label = label
-        self.enabled = enabled
-        self.bar: Progress | None = None
-
-    def __call__(self, t: float, t_end: float, nstep: int) -> None:
-        if self.bar is None:
-            self.bar = Progress(t_end, self.label, self.enabled)
-        done = t >= t_end * (1 - 1e-6)  # t is a sum of steps
-        self.bar.update(t, nstep, force=done)
-        if done:
-            self.bar.close()
 
 
 def _progress(label: str) -> ProgressLine | None:

@@ -12,7 +12,7 @@ import functools
 import math
 import os
 import time as _time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
@@ -23,10 +23,10 @@ import xarray as xr
 
 from . import __version__, cases, checkpoint
 from . import boussinesq_config as bc
-from . import io as pio
 from .errors import SolverError, check_fortran
-from .runfolder import RunFolder, hold, holding, start_fresh
-from .session import ModelSession, checkpoint_to_resume
+from .runfolder import RunFolder, holding
+from .runtime import model as runtime
+from .runtime.model import ProgressArg
 
 MODEL = bc.MODEL
 # progress(t, t_end, nstep) is called after every call of the Fortran stepper
@@ -280,40 +280,21 @@ def start_record(setup: Setup, state: State) -> Record:
 
 
 def simulate(setup: Setup, state: State, progress: Progress | None = None,
-             record: Record | None = None, session: ModelSession | None = None) -> Record:
-    """Run to setup.t_end; on SolverError the partial record is attached as .record.
-
-    record: what a resumed run recorded so far (state is then the resumed state: the
-    marks it has passed are skipped, so the calls of the stepper are those of an
-    uninterrupted run). session: checkpoints and stop requests after every call.
-    """
-    out = setup.nml["output"]
-    rec = record if record is not None else start_record(setup, state)
-    t_first = out["t_snapshot_start"]
-    marks = step_marks(setup)
-    gauge_steps = marks[0]
-    snap_every = max(1, round(out["dt_snapshot"] / (gauge_steps * setup.dt)))
-    for j, mark in enumerate(marks, start=1):
-        if mark <= state.steps:
-            continue
+             record: Record | None = None) -> Record:
+    """Run to setup.t_end without a run folder; on SolverError the partial record is
+    attached as .record. record: what a resumed run recorded so far."""
+    r = Run(setup, state, record if record is not None else start_record(setup, state),
+            cases.Case("namelist", Path.cwd()))
+    for stop in r.stops():
         try:
-            advance(setup, state, mark * setup.dt)
+            r.advance(stop)
         except SolverError as exc:
-            exc.record = rec  # type: ignore[attr-defined]
-            if session is None:
-                raise
-            # the Fortran has kept the state of the last good step (its iteration counts
-            # include the failed step's attempt)
-            raise session.failed(exc) from exc
-        rec.gauge(setup, state)
-        last = j == len(marks)
-        if (j % snap_every == 0 and state.time >= t_first - 0.5 * setup.dt) or last:
-            rec.snapshot(setup, state)
+            r.recover(exc)
+            raise
+        r.record(stop)
         if progress is not None:
-            progress(state.time, setup.t_end, state.steps)
-        if session is not None:
-            session.output()
-    return rec
+            progress(r.t, r.t_end, r.step)
+    return r.rec
 
 
 def to_dataset(setup: Setup, state: State, rec: Record, case: cases.Case,
@@ -417,7 +398,9 @@ def to_dataset(setup: Setup, state: State, rec: Record, case: cases.Case,
 
 
 class Run:
-    """A Boussinesq run in progress: what a checkpoint saves and the results it writes."""
+    """A Boussinesq run in progress (pywrap.runtime.model.ModelRun): its stops are the
+    step counts of step_marks, a gauge sample after each and a snapshot every
+    output.dt_snapshot."""
 
     model = MODEL
 
@@ -429,6 +412,11 @@ class Run:
         self.case = case
         self.wall_before = wall_before  # wall time of the sessions before this one
         self.start = _time.perf_counter()
+        self._snap_every = 1  # set by stops()
+
+    @property
+    def nml(self) -> dict[str, dict[str, Any]]:
+        return self.setup.nml
 
     @property
     def t(self) -> float:
@@ -450,6 +438,34 @@ class Run:
     def wall_time(self) -> float:
         return self.wall_before + _time.perf_counter() - self.start
 
+    def stops(self) -> Iterator[tuple[int, int, bool]]:
+        """(j, mark, last): the j-th mark, a step count; the marks a resumed run has
+        passed are skipped, so the calls of the stepper are those of an uninterrupted run."""
+        self.start = _time.perf_counter()
+        marks = step_marks(self.setup)
+        out = self.setup.nml["output"]
+        self._snap_every = max(1, round(out["dt_snapshot"] / (marks[0] * self.setup.dt)))
+        for j, mark in enumerate(marks, start=1):
+            if mark <= self.state.steps:
+                continue
+            yield j, mark, j == len(marks)
+
+    def advance(self, stop: tuple[int, int, bool]) -> None:
+        advance(self.setup, self.state, stop[1] * self.setup.dt)
+
+    def record(self, stop: tuple[int, int, bool]) -> None:
+        setup, state, out = self.setup, self.state, self.setup.nml["output"]
+        j, _, last = stop
+        self.rec.gauge(setup, state)
+        if (j % self._snap_every == 0
+                and state.time >= out["t_snapshot_start"] - 0.5 * setup.dt) or last:
+            self.rec.snapshot(setup, state)
+
+    def recover(self, exc: SolverError) -> None:
+        """The Fortran has kept the state of the last good step (its iteration counts
+        include the failed step's attempt); the record so far goes with the error."""
+        exc.record = self.rec  # type: ignore[attr-defined]
+
     def checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         arrays = {f"state.{k}": v for k, v in self.state.__dict__.items()}
         arrays.update(checkpoint.pack_lists("record", self.rec.__dict__))
@@ -458,7 +474,7 @@ class Run:
                 "t_end": self.t_end, "wall_time": self.wall_time}
         return arrays, meta
 
-    def results(self, state: str, message: str) -> xr.Dataset:
+    def dataset(self, state: str, message: str) -> xr.Dataset:
         ds = to_dataset(self.setup, self.state, self.rec, self.case, self.wall_time)
         if state == "finished":
             ds.attrs["run_status"] = "completed"
@@ -482,6 +498,32 @@ class Run:
         return cls(setup, state, rec, case, float(meta["wall_time"]))
 
 
+class BoussinesqModel:
+    """The Boussinesq model as pywrap.runtime.model.Model."""
+
+    name = MODEL
+    schema = bc.SCHEMA
+    default_overwrite = False
+
+    def progress_default(self, nml: dict[str, dict[str, Any]]) -> bool:
+        return False
+
+    def load(self, case: Any, overrides: Any = None, t_end: float | None = None
+             ) -> tuple[cases.Case, dict[str, dict[str, Any]]]:
+        return load_case(case, overrides, t_end)
+
+    def start(self, case: cases.Case, nml: dict[str, dict[str, Any]]) -> Run:
+        setup = prepare(nml, case.folder)
+        state = initial_state(setup)
+        return Run(setup, state, start_record(setup, state), case)
+
+    def restore(self, ckpt: checkpoint.Checkpoint, t_end: float | None) -> Run:
+        return Run.restore(ckpt, t_end)
+
+
+MODEL_SPEC = BoussinesqModel()
+
+
 def load_case(case: str | os.PathLike[str] | cases.Case, overrides: cases.Overrides = None,
               t_end: float | None = None) -> tuple[cases.Case, dict[str, dict[str, Any]]]:
     """The case and its validated namelist, overrides and t_end applied (CaseError)."""
@@ -501,15 +543,17 @@ def run(
     overrides: cases.Overrides = None,
     t_end: float | None = None,
     out_dir: str | os.PathLike[str] | None = None,
-    progress: Progress | None = None,
+    progress: ProgressArg = None,
     overwrite: bool = False,
     checkpoint_every: float | None = None,
     run_folder: RunFolder | None = None,
 ) -> xr.Dataset:
     """Run the Boussinesq model on a case (name or folder) and return the dataset.
 
-    overrides: ``["group.key=value", ...]`` or ``{"group": {"key": value}}``.
-    t_end replaces time.t_end. With out_dir, the namelist used is written to
+    overrides: ``["group.key=value", ...]``, ``{"group": {"key": value}}`` or
+    ``{"group.key": value}``. t_end replaces time.t_end. progress: a callback
+    progress(t, t_end, nstep) called after every call of the stepper, True (a progress line
+    on a terminal), False or None (none). With out_dir, the namelist used is written to
     out_dir/boussinesq.nml before computing and the results to out_dir/boussinesq.nc;
     a folder already holding boussinesq results is refused unless overwrite.
     checkpoint_every (s of wall time, 0: none; needs out_dir) turns on checkpoints, the
@@ -518,40 +562,14 @@ def run(
     Raises CaseError (bad case, before any computation) or SolverError (the partial
     results are still written to out_dir).
     """
-    c, nml = load_case(case, overrides, t_end)
-    out = pio.prepare_output(out_dir, MODEL, overwrite) if out_dir is not None else None
-    setup = prepare(nml, c.folder)
-    state = initial_state(setup)
-    with hold(out):  # no other process may use the folder while this run does
-        if out is not None:
-            if run_folder is None:
-                pio.prepare_output(out, MODEL, overwrite)  # again, now that it is ours
-                start_fresh(out, [MODEL])  # an earlier run's state is moved aside
-            cases.write_namelist(nml, out / f"{MODEL}.nml")
-            if run_folder is None and checkpoint_every is not None:
-                run_folder = RunFolder.create(out, "run-boussinesq", c.name, [MODEL],
-                                              checkpoint_every)
-        r = Run(setup, state, start_record(setup, state), c)
-        return _execute(r, out, progress, run_folder, resumed=False)
+    return runtime.run(MODEL_SPEC, case, overrides, t_end, out_dir, progress, overwrite,
+                       checkpoint_every, run_folder)
 
 
 @holding("out_dir")
 def resume(out_dir: str | os.PathLike[str], t_end: float | None = None,
-           progress: Progress | None = None, run_folder: RunFolder | None = None,
+           progress: ProgressArg = None, run_folder: RunFolder | None = None,
            say: Callable[[str], None] | None = None) -> xr.Dataset:
     """Continue the run in out_dir from its newest readable checkpoint, to t_end (default
     the run's own). Outputs after the checkpoint are replaced, those before it kept."""
-    out = Path(out_dir)
-    r = checkpoint_to_resume(out, MODEL, t_end, say,
-                             restore=lambda ckpt: Run.restore(ckpt, t_end)).restored
-    cases.write_namelist(r.setup.nml, out / f"{MODEL}.nml")
-    folder = run_folder if run_folder is not None else RunFolder.open(out)
-    return _execute(r, out, progress, folder, resumed=True)
-
-
-def _execute(r: Run, out: Path | None, progress: Progress | None,
-             folder: RunFolder | None, resumed: bool) -> xr.Dataset:
-    with ModelSession(r, out, folder, resumed) as session:
-        r.start = _time.perf_counter()
-        simulate(r.setup, r.state, progress, record=r.rec, session=session)
-        return session.finished()
+    return runtime.resume(MODEL_SPEC, out_dir, t_end, progress, run_folder, say)

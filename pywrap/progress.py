@@ -120,3 +120,27 @@ class JobProgress:
     def _write(self, text: str) -> None:
         self.stream.write(text)
         self.stream.flush()
+
+
+class ProgressLine:
+    """A run's progress callback progress(t, t_end, nstep) drawing a Progress line (stderr);
+    the line is closed when t reaches t_end, or by close()."""
+
+    def __init__(self, label: str, enabled: bool | None = None) -> None:
+        self.label = label
+        self.enabled = enabled
+        self.bar: Progress | None = None
+        self.closed = False
+
+    def __call__(self, t: float, t_end: float, nstep: int) -> None:
+        if self.bar is None:
+            self.bar = Progress(t_end, self.label, self.enabled)
+        done = t >= t_end * (1 - 1e-6)  # t is a sum of steps
+        self.bar.update(t, nstep, force=done)
+        if done:
+            self.close()
+
+    def close(self) -> None:
+        if self.bar is not None and not self.closed:
+            self.bar.close()
+            self.closed = True

@@ -114,7 +114,7 @@ def stop_on_signals() -> Iterator[StopRequest]:
 
 
 class RunInProgress(Protocol):
-    """A model's run in progress as the session sees it (sph.Run, boussinesq.Run)."""
+    """A model's run in progress as the session sees it (pywrap.runtime.model.ModelRun)."""
 
     model: str
 
@@ -132,7 +132,7 @@ class RunInProgress(Protocol):
 
     def checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]: ...
 
-    def results(self, state: str, message: str) -> xr.Dataset: ...
+    def dataset(self, state: str, message: str) -> xr.Dataset: ...
 
 
 class ModelSession:
@@ -180,7 +180,7 @@ class ModelSession:
         ds = nc = None
         try:
             if self.out_dir is not None or state == "finished":
-                ds = self.run.results(state, message)
+                ds = self.run.dataset(state, message)
             if self.out_dir is not None:
                 nc = pio.write_netcdf(ds, self.out_dir / f"{self.run.model}.nc")
                 self.saved = (nc, self.run.t_output)

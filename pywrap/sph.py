@@ -4,14 +4,16 @@ The particle state lives here, in numpy arrays; the Fortran ``advance`` routine 
 from one output time to the next, and everything recorded (snapshots, eta(x, t), gauges,
 energy budget) is decided here, between calls.
 
-Public API:
+Public API (the same arguments as pywrap.boussinesq; the loop is pywrap.runtime.model):
 
-- ``run(case, overrides=None, t_end=None, out_dir=None, progress=None,
-  checkpoint_every=None) -> xr.Dataset``: the whole run; writes ``out_dir/sph.nml`` first
-  and ``out_dir/sph.nc`` at the end (also after a SolverError, with the outputs up to the
-  last good one); with checkpoint_every (s of wall time) also checkpoints and a status file
-  (pywrap.session).
-- ``resume(out_dir, t_end=None) -> xr.Dataset``: continue a run from its last checkpoint.
+- ``run(case, overrides=None, t_end=None, out_dir=None, progress=None, overwrite=True,
+  checkpoint_every=None, run_folder=None) -> xr.Dataset``: the whole run; writes
+  ``out_dir/sph.nml`` first and ``out_dir/sph.nc`` at the end (also after a SolverError,
+  with the outputs up to the last good one); with checkpoint_every (s of wall time) also
+  checkpoints and a status file (pywrap.session). progress: a callback
+  ``progress(t, t_end, nstep)``, True/False, or None (output.progress).
+- ``resume(out_dir, t_end=None, progress=None, run_folder=None, say=None) -> xr.Dataset``:
+  continue a run from its last checkpoint.
 - ``load_namelist(case, overrides=None) -> dict``: read, override, validate (CaseError).
 - ``initial_state(nml) -> State``, ``simulate(nml, state, out_dir=None, progress=None)``,
   ``advance(state, nml, t_stop)``: the lower-level steps of ``run``.
@@ -24,7 +26,7 @@ from __future__ import annotations
 import datetime as _dt
 import math
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,13 +35,13 @@ import numpy as np
 import xarray as xr
 
 from . import __version__, cases, checkpoint, probes
-from . import io as pio
 from .config import apply_overrides, validate
 from .errors import CaseError, SolverError, check_fortran
 from .limits import check_sph
-from .progress import Progress
-from .runfolder import RunFolder, hold, holding, start_fresh
-from .session import ModelSession, checkpoint_to_resume
+from .progress import ProgressLine
+from .runfolder import RunFolder, holding
+from .runtime import model as runtime
+from .runtime.model import ProgressArg
 from .sph_config import (
     BOUNDARIES,
     DENSITY_DIFFUSIONS,
@@ -553,7 +555,9 @@ class _Recorder:
 
 
 class Run:
-    """An SPH run in progress: what a checkpoint saves and the results it writes."""
+    """An SPH run in progress (pywrap.runtime.model.ModelRun): its stops are the output
+    times, output k (k = 1, 2, ...) at min(k dt_out, t_end); each is one call of the
+    stepper (more with output.dt_probe)."""
 
     model = MODEL
 
@@ -561,6 +565,9 @@ class Run:
         self.nml = nml
         self.state = state
         self.rec = rec
+        self.options = _pack_options(nml)
+        self._backup: State | None = None
+        self._n_probe = 0
 
     @property
     def t(self) -> float:
@@ -578,6 +585,31 @@ class Run:
     def t_output(self) -> float:
         return float(self.rec.rows["time"][-1])
 
+    def stops(self) -> Iterator[float]:
+        out = self.nml["output"]
+        t_end, dt_out = out["t_end"], out["dt_out"]
+        nout = max(1, int(round(t_end / dt_out)))
+        for k in range(len(self.rec.rows["time"]), nout + 1):
+            t_stop = min(k * dt_out, t_end) if k < nout else t_end
+            if t_stop <= float(self.state.t) + 1e-12:
+                continue  # an extended run's old end lies past this output time
+            yield t_stop
+
+    def advance(self, stop: float) -> None:
+        self._backup = _copy_state(self.state)
+        self._n_probe = len(self.rec.rows.get("probe_time", ()))  # samples up to this output
+        _advance_probing(self.state, self.nml, stop, self.options, self.rec)
+
+    def record(self, stop: float) -> None:
+        self.rec.record(self.state)
+
+    def recover(self, exc: SolverError) -> None:
+        """The Fortran left a half-done step: back to the last output, its probes kept."""
+        if self._backup is not None:
+            _put_back(self.state, self._backup)
+        for name in probes.ROW_NAMES if "probe_time" in self.rec.rows else ():
+            del self.rec.rows[name][self._n_probe:]
+
     def checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         arrays = {f"state.{k}": v for k, v in self.state.__dict__.items()}
         arrays.update(checkpoint.pack_lists("record", self.rec.rows))
@@ -585,7 +617,7 @@ class Run:
                 "outputs": len(self.rec.rows["time"])}
         return arrays, meta
 
-    def results(self, state: str, message: str) -> xr.Dataset:
+    def dataset(self, state: str, message: str) -> xr.Dataset:
         if state == "finished":
             status = "complete"
         elif state == "failed":
@@ -595,108 +627,90 @@ class Run:
         return self.rec.dataset(status)
 
     @classmethod
-    def restore(cls, ckpt: checkpoint.Checkpoint) -> Run:
-        """The run exactly as it was when the checkpoint was written."""
+    def restore(cls, ckpt: checkpoint.Checkpoint, t_end: float | None = None) -> Run:
+        """The run exactly as it was when the checkpoint was written (to a new t_end)."""
         nml = ckpt.meta["nml"]
+        if t_end is not None:
+            nml["output"]["t_end"] = float(t_end)
         state = State(**ckpt.group("state"))  # dtype and C order as saved
         rec = _Recorder(nml, state)
         rec.rows = checkpoint.unpack_lists(ckpt.group("record"))
         return cls(nml, state, rec)
 
 
-def run(case: str | Path, overrides: dict | None = None, t_end: float | None = None,
-        out_dir: Path | None = None,
-        progress: bool | Callable[[float, float, int], None] | None = None,
-        checkpoint_every: float | None = None, run_folder: RunFolder | None = None
-        ) -> xr.Dataset:
+class SPHModel:
+    """The SPH model as pywrap.runtime.model.Model."""
+
+    name = MODEL
+    schema = SPH_SCHEMA
+    default_overwrite = True
+
+    def progress_default(self, nml: dict[str, dict[str, Any]]) -> bool:
+        return bool(nml["output"]["progress"])
+
+    def load(self, case: Any, overrides: Any = None, t_end: float | None = None
+             ) -> tuple[cases.Case, dict[str, dict[str, Any]]]:
+        return load_case(case, overrides, t_end)
+
+    def start(self, case: cases.Case, nml: dict[str, dict[str, Any]]) -> Run:
+        state = initial_state(nml)
+        rec = _Recorder(nml, state)
+        rec.record(state)
+        return Run(nml, state, rec)
+
+    def restore(self, ckpt: checkpoint.Checkpoint, t_end: float | None) -> Run:
+        return Run.restore(ckpt, t_end)
+
+
+MODEL_SPEC = SPHModel()
+
+
+def run(case: str | Path | cases.Case | Mapping[str, Any],
+        overrides: cases.Overrides | Mapping[str, Any] = None, t_end: float | None = None,
+        out_dir: str | Path | None = None, progress: ProgressArg = None,
+        overwrite: bool = True, checkpoint_every: float | None = None,
+        run_folder: RunFolder | None = None) -> xr.Dataset:
     """Run the SPH model of a case; return (and write to out_dir/sph.nc) the results.
 
-    case: a case name under cases/, a folder holding sph.nml, an sph.nml file, or a
-    namelist mapping. overrides: {'group': {'key': value}} or {'group.key': value}.
-    t_end overrides output.t_end. The namelist used is saved as out_dir/sph.nml before any
-    computation. On a solver failure the snapshots up to the last good one are written and
-    SolverError is raised. checkpoint_every (s of wall time, 0: none; needs out_dir) turns
-    on checkpoints, the status file and stopping on SIGINT/SIGTERM (RunInterruptedError);
-    run_folder: the run folder of a command running several models (run-both).
+    case: a case name, a folder holding sph.nml, an sph.nml file, or a namelist mapping.
+    overrides: ``["group.key=value", ...]``, ``{'group': {'key': value}}`` or
+    ``{'group.key': value}``. t_end overrides output.t_end. progress: a callback
+    progress(t, t_end, nstep) called after every output, True/False (a progress line on a
+    terminal, or none), None (output.progress). The rest as pywrap.runtime.model.run:
+    the namelist used is saved as out_dir/sph.nml before any computation; on a solver
+    failure the outputs up to the last good one are written and SolverError is raised.
     """
-    c, nml = load_case(case, overrides, t_end)
-    state = initial_state(nml)
-    if out_dir is not None:
-        out_dir = pio.prepare_output(out_dir, MODEL, overwrite=True)  # writable, else refused
-    with hold(out_dir):  # no other process may use the folder while this run does
-        if out_dir is not None:
-            if run_folder is None:
-                start_fresh(out_dir, [MODEL])  # an earlier run's state is moved aside
-            cases.write_namelist(nml, out_dir / f"{MODEL}.nml")
-            if run_folder is None and checkpoint_every is not None:
-                run_folder = RunFolder.create(out_dir, "run-sph", c.name, [MODEL],
-                                              checkpoint_every)
-        return simulate(nml, state, out_dir=out_dir, progress=progress, run_folder=run_folder)
+    return runtime.run(MODEL_SPEC, case, overrides, t_end, out_dir, progress, overwrite,
+                       checkpoint_every, run_folder)
 
 
 @holding("out_dir")
-def resume(out_dir: str | Path, t_end: float | None = None,
-           progress: bool | Callable[[float, float, int], None] | None = None,
+def resume(out_dir: str | Path, t_end: float | None = None, progress: ProgressArg = None,
            run_folder: RunFolder | None = None, say: Callable[[str], None] | None = None
            ) -> xr.Dataset:
     """Continue the run in out_dir from its newest readable checkpoint, to t_end (default
     the run's own). Outputs after the checkpoint are replaced, those before it kept."""
-    out = Path(out_dir)
-    r = checkpoint_to_resume(out, MODEL, t_end, say, restore=Run.restore).restored
-    if t_end is not None:
-        r.nml["output"]["t_end"] = float(t_end)
-    cases.write_namelist(r.nml, out / f"{MODEL}.nml")
-    folder = run_folder if run_folder is not None else RunFolder.open(out)
-    return simulate(r.nml, r.state, out_dir=out, progress=progress, run_folder=folder,
-                    recorder=r.rec)
+    return runtime.resume(MODEL_SPEC, out_dir, t_end, progress,
+                          run_folder, say)
 
 
 def simulate(nml: dict[str, dict[str, Any]], state: State, out_dir: Path | None = None,
-             progress: bool | Callable[[float, float, int], None] | None = None,
-             run_folder: RunFolder | None = None, recorder: _Recorder | None = None
-             ) -> xr.Dataset:
+             progress: ProgressArg = None, run_folder: RunFolder | None = None,
+             recorder: _Recorder | None = None) -> xr.Dataset:
     """Advance a prepared state to output.t_end, recording at every output.dt_out.
 
-    progress: True/False/None (the output.progress bar on a terminal) or a callback
-    progress(t, t_end, nstep) called after every output instead. recorder: what a resumed
-    run recorded before (its state is the one at its last output); output k (k = 1, 2, ...)
-    is at min(k dt_out, t_end), one call of the stepper each (more with output.dt_probe),
-    so a resumed run makes the same calls as an uninterrupted one.
+    recorder: what a resumed run recorded before (its state is the one at its last output).
     """
-    out = nml["output"]
-    t_end, dt_out = out["t_end"], out["dt_out"]
-    options = _pack_options(nml)
     resumed = recorder is not None
     rec = recorder if recorder is not None else _Recorder(nml, state)
     if not resumed:
         rec.record(state)
-    callback = progress if callable(progress) else None  # progress(t, t_end, nstep)
-    enabled = out["progress"] if progress is None else (progress and callback is None)
-    bar = Progress(t_end, "sph", None if enabled else False)
-    nout = max(1, int(round(t_end / dt_out)))
-    with ModelSession(Run(nml, state, rec), out_dir, run_folder, resumed) as session:
-        try:
-            for k in range(len(rec.rows["time"]), nout + 1):
-                t_stop = min(k * dt_out, t_end) if k < nout else t_end
-                if t_stop <= float(state.t) + 1e-12:
-                    continue  # an extended run's old end lies past this output time
-                backup = _copy_state(state)
-                n_probe = len(rec.rows.get("probe_time", ()))  # samples up to this output
-                try:
-                    _advance_probing(state, nml, t_stop, options, rec)
-                except SolverError as exc:
-                    _put_back(state, backup)  # the Fortran left a half-done step
-                    for name in probes.ROW_NAMES if "probe_time" in rec.rows else ():
-                        del rec.rows[name][n_probe:]
-                    raise session.failed(exc) from exc
-                rec.record(state)
-                bar.update(float(state.t), int(state.step))
-                if callback is not None:
-                    callback(float(state.t), t_end, int(state.step))
-                session.output()
-        finally:
-            bar.close()
-        return session.finished()
+    callback = runtime.progress_callback(progress, MODEL, MODEL_SPEC.progress_default(nml))
+    try:
+        return runtime.execute(Run(nml, state, rec), out_dir, callback, run_folder, resumed)
+    finally:
+        if isinstance(callback, ProgressLine) and callback is not progress:
+            callback.close()
 
 
 def _advance_probing(state: State, nml: dict[str, dict[str, Any]], t_stop: float,

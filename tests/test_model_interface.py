@@ -1,0 +1,52 @@
+"""Both models implement one interface (pywrap.runtime.model) and are run by one loop."""
+
+from __future__ import annotations
+
+import inspect
+
+import pytest
+
+from pywrap import boussinesq, sph
+from pywrap.runtime import model as runtime
+
+
+@pytest.mark.parametrize("func", ["run", "resume"])
+def test_both_models_take_the_same_arguments(func: str) -> None:
+    a = inspect.signature(getattr(sph, func)).parameters
+    b = inspect.signature(getattr(boussinesq, func)).parameters
+    assert list(a) == list(b)
+
+
+@pytest.mark.parametrize("spec", [sph.MODEL_SPEC, boussinesq.MODEL_SPEC], ids=lambda s: s.name)
+def test_each_model_has_every_member_of_the_protocol(spec) -> None:
+    for name in ("name", "schema", "default_overwrite", "load", "start", "restore",
+                 "progress_default"):
+        assert hasattr(spec, name), name
+    for name in ("stops", "advance", "record", "recover", "checkpoint", "dataset"):
+        assert callable(getattr(RUNS[spec.name], name)), name
+
+
+RUNS = {"sph": sph.Run, "boussinesq": boussinesq.Run}
+
+
+@pytest.mark.parametrize(("module", "case", "t_end", "outputs"), [
+    (sph, "still_tank", 0.2, 2),  # dt_out = 0.1 s: one call per output
+    (boussinesq, "solitary_flat", 0.5, None),
+])
+def test_progress_is_a_callback_called_after_every_stop(module, case, t_end, outputs) -> None:
+    calls: list[tuple[float, float, int]] = []
+    ds = module.run(case, t_end=t_end, progress=lambda t, te, n: calls.append((t, te, n)))
+    assert calls, "no progress call"
+    assert calls[-1][0] == pytest.approx(t_end) and calls[-1][1] == pytest.approx(t_end)
+    assert [c[2] for c in calls] == sorted(c[2] for c in calls)  # steps only grow
+    if outputs is not None:
+        assert len(calls) == outputs == ds.time.size - 1
+
+
+def test_progress_argument() -> None:
+    """True: a progress line; False: none; None: the model's default; a callable: itself."""
+    assert isinstance(runtime.progress_callback(True, "sph", False), runtime.ProgressLine)
+    assert runtime.progress_callback(False, "sph", True) is None
+    assert runtime.progress_callback(None, "sph", False) is None
+    assert isinstance(runtime.progress_callback(None, "sph", True), runtime.ProgressLine)
+    assert runtime.progress_callback(print, "sph", False) is print
