@@ -33,6 +33,7 @@ from pywrap import sph_config as sc
 from pywrap.__main__ import main
 from pywrap.config import Param
 from pywrap.errors import CaseError
+from pywrap.runtime import model as runtime
 
 SEED = 14
 PER_KEY = 2  # bad values drawn per key and command
@@ -369,8 +370,7 @@ def tripwire(monkeypatch: pytest.MonkeyPatch) -> None:
     def accepted(*args: object, **kwargs: object) -> None:
         raise AssertionError("a bad input was accepted: the run started")
 
-    monkeypatch.setattr(boussinesq, "_execute", accepted)
-    monkeypatch.setattr(sph, "simulate", accepted)
+    monkeypatch.setattr(runtime, "execute", accepted)  # the one loop of both models
 
 
 def test_there_are_at_least_200_inputs_across_every_command_and_both_schemas() -> None:
