@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from pywrap import __main__ as cli
-from pywrap import boussinesq, cases, io
+from pywrap import boussinesq, cases, io, pipeline, registry
 from pywrap.__main__ import main
 from pywrap.errors import CaseError
 
@@ -153,7 +153,8 @@ def test_case_given_as_a_path_with_a_depth_file(tmp_path: Path) -> None:
 def test_run_both_without_sph_runs_the_boussinesq_half(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(cli, "_sph_module", lambda: None)
+    monkeypatch.setattr(pipeline, "_model", lambda name: None if name == "sph"
+                        else registry.get(name).load())
     out = tmp_path / "both"
     code = main(["run-both", "--t-end", "0.01", "--out", str(out),
                  "--set", "boussinesq.output.dt_gauge=0.005"])
@@ -164,35 +165,39 @@ def test_run_both_without_sph_runs_the_boussinesq_half(
 
 
 class FakeSph:
-    """Stands in for pywrap.sph: records how run-both calls it."""
+    """Stands in for pywrap.sph (its MODEL_SPEC.load and run): records how run-both calls
+    it."""
 
     def __init__(self) -> None:
         self.calls: list[tuple] = []
+        self.MODEL_SPEC = self
 
-    def load_namelist(self, case: Path, overrides: dict) -> dict:
+    def load(self, case: cases.Case, overrides: dict, t_end: float | None = None
+             ) -> tuple[cases.Case, dict]:
         if overrides.get("time", {}).get("dt") == "bad":
             raise CaseError("sph time.dt = 'bad' has the wrong type: expected float")
         from pywrap import sph
 
         nml = sph.load_namelist("plane_beach")  # a real namelist for the size estimate
-        nml["output"].update(t_end=30.0, dt_out=0.07)
-        return nml
+        nml["output"].update(t_end=30.0 if t_end is None else t_end, dt_out=0.07)
+        return case, nml
 
-    def write_namelist(self, nml: dict, out_dir: Path) -> None:
-        pass
-
-    def run(self, case: Path, overrides: dict, t_end: float | None, out_dir: Path,
+    def run(self, case: cases.Case, overrides: dict, t_end: float | None, out_dir: Path,
             progress: bool | None, run_folder: object = None) -> None:
-        self.calls.append((Path(case).name, overrides, t_end, Path(out_dir)))
+        self.calls.append((case.name, overrides, t_end, Path(out_dir)))
+
+
+def _fake_sph(fake: FakeSph):
+    return lambda name: fake if name == "sph" else registry.get(name).load()
 
 
 def test_run_both_passes_sph_overrides_to_the_sph_model(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     fake = FakeSph()
-    monkeypatch.setattr(cli, "_sph_module", lambda: fake)
+    monkeypatch.setattr(pipeline, "_model", _fake_sph(fake))
     monkeypatch.setattr(cases.Case, "has_model", lambda self, model: True)
-    monkeypatch.setattr(cli, "_compare_and_plot", lambda out, times, log: None)  # no sph.nc
+    monkeypatch.setattr(pipeline, "_compare_and_plot", lambda out, times, log: None)  # no sph.nc
     out = tmp_path / "both"
     code = main(["run-both", "--t-end", "1.4", "--out", str(out),
                  "--set", "sph.time.dt=1e-5", "--set", "boussinesq.time.dt=0.0005"])
@@ -205,7 +210,7 @@ def test_run_both_refuses_a_bad_sph_half_before_running(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     fake = FakeSph()
-    monkeypatch.setattr(cli, "_sph_module", lambda: fake)
+    monkeypatch.setattr(pipeline, "_model", _fake_sph(fake))
     monkeypatch.setattr(cases.Case, "has_model", lambda self, model: True)
     out = tmp_path / "both"
     assert main(["run-both", "--out", str(out), "--set", "sph.time.dt=bad"]) == 2

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import inspect
+from pathlib import Path
 
 import pytest
 
-from pywrap import boussinesq, sph
+import pywrap
+from pywrap import boussinesq, registry, sph
+from pywrap.__main__ import build_parser
 from pywrap.runtime import model as runtime
 
 
@@ -50,3 +53,20 @@ def test_progress_argument() -> None:
     assert runtime.progress_callback(None, "sph", False) is None
     assert isinstance(runtime.progress_callback(None, "sph", True), runtime.ProgressLine)
     assert runtime.progress_callback(print, "sph", False) is print
+
+
+def test_the_command_line_names_no_model() -> None:
+    """Models are known to the command line only through pywrap.registry."""
+    text = (Path(pywrap.__file__).parent / "__main__.py").read_text(encoding="utf-8").lower()
+    for name in registry.names():
+        assert name not in text, name
+
+
+def test_every_registered_model_has_a_run_command_and_implements_the_interface() -> None:
+    parser = build_parser()
+    commands = parser._subparsers._group_actions[0].choices  # type: ignore[union-attr]
+    for entry in registry.MODELS.values():
+        assert entry.command in commands
+        mod = entry.require()
+        assert mod.MODEL_SPEC.name == entry.name
+        assert callable(mod.run) and callable(mod.resume)
