@@ -21,12 +21,13 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from . import __version__, cases, checkpoint
+from . import __version__, cases
 from . import boussinesq_config as bc
 from .errors import SolverError, check_fortran
-from .runfolder import RunFolder, holding
+from .runtime import checkpoint
 from .runtime import model as runtime
 from .runtime.model import ProgressArg
+from .runtime.runfolder import RunFolder, holding
 
 MODEL = bc.MODEL
 # progress(t, t_end, nstep) is called after every call of the Fortran stepper

@@ -215,7 +215,7 @@ def prepare_output(out_dir: str | os.PathLike[str], model: str, overwrite: bool 
     Raises CaseError when out_dir already holds results of model (and not overwrite), is
     not a writable folder, its name is too long or its disk is (nearly) full. Nothing is
     ever deleted or moved here (an overwritten run is moved aside by
-    pywrap.runfolder.start_fresh when the new one starts).
+    pywrap.runtime.runfolder.start_fresh when the new one starts).
     """
     out = check_name(out_dir)
     try:

@@ -19,12 +19,13 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from . import __version__, cases, checkpoint, limits, matching, registry
+from . import __version__, cases, limits, matching, registry
 from . import io as pio
 from .errors import CaseError, PywrapError, RunInterruptedError, SolverError
-from .progress import JobProgress, ProgressLine
-from .runfolder import RunFolder, describe, hold, process_state, start_fresh
-from .session import stop_on_signals
+from .runtime import checkpoint
+from .runtime.progress import JobProgress, ProgressLine
+from .runtime.runfolder import RunFolder, describe, hold, process_state, start_fresh
+from .runtime.session import stop_on_signals
 
 PADDLE, SOURCE = registry.PADDLE, registry.SOURCE
 PAIR = registry.PAIR

@@ -10,7 +10,7 @@ Public API (the same arguments as pywrap.boussinesq; the loop is pywrap.runtime.
   checkpoint_every=None, run_folder=None) -> xr.Dataset``: the whole run; writes
   ``out_dir/sph.nml`` first and ``out_dir/sph.nc`` at the end (also after a SolverError,
   with the outputs up to the last good one); with checkpoint_every (s of wall time) also
-  checkpoints and a status file (pywrap.session). progress: a callback
+  checkpoints and a status file (pywrap.runtime.session). progress: a callback
   ``progress(t, t_end, nstep)``, True/False, or None (output.progress).
 - ``resume(out_dir, t_end=None, progress=None, run_folder=None, say=None) -> xr.Dataset``:
   continue a run from its last checkpoint.
@@ -34,14 +34,15 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from . import __version__, cases, checkpoint, probes
+from . import __version__, cases, probes
 from .config import apply_overrides, validate
 from .errors import CaseError, SolverError, check_fortran
 from .limits import check_sph
-from .progress import ProgressLine
-from .runfolder import RunFolder, holding
+from .runtime import checkpoint
 from .runtime import model as runtime
 from .runtime.model import ProgressArg
+from .runtime.progress import ProgressLine
+from .runtime.runfolder import RunFolder, holding
 from .sph_config import (
     BOUNDARIES,
     DENSITY_DIFFUSIONS,

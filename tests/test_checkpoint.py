@@ -30,10 +30,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pywrap import boussinesq, checkpoint, io, sph
+from pywrap import boussinesq, io, sph
 from pywrap.__main__ import main
 from pywrap.errors import RunInterruptedError
-from pywrap.runfolder import RunFolder
+from pywrap.runtime import checkpoint
+from pywrap.runtime.runfolder import RunFolder
 
 SPH_T_END = "1.4"  # one wave period: the least the comparison of run-both takes
 COARSE = ["--set", "sph.domain.dx=0.03", "--set", "sph.domain.h=0.039"]

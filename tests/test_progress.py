@@ -15,12 +15,12 @@ import pytest
 from conftest import coarse_sph_args
 
 from pywrap.__main__ import main
-from pywrap.progress import JobProgress
+from pywrap.runtime.progress import JobProgress
 
 
 def test_job_progress_is_one_line_with_model_time_and_eta(monkeypatch) -> None:
     clock = [0.0]
-    monkeypatch.setattr("pywrap.progress.time.perf_counter", lambda: clock[0])
+    monkeypatch.setattr("pywrap.runtime.progress.time.perf_counter", lambda: clock[0])
     out = io.StringIO()
     job = JobProgress("run-both", ["boussinesq", "sph"], enabled=True, stream=out)
     bous, sph = job.callback("boussinesq"), job.callback("sph")

@@ -26,8 +26,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pywrap import cases, checkpoint, io
+from pywrap import cases, io
 from pywrap.__main__ import main
+from pywrap.runtime import checkpoint
 
 COARSE_SPH = ["--set", "domain.dx=0.02", "--set", "domain.h=0.026"]
 COARSE_BOTH = ["--set", "sph.domain.dx=0.02", "--set", "sph.domain.h=0.026"]

@@ -7,7 +7,7 @@ stepper, one call of the stepper (``advance``), what is recorded after it (``rec
 what is done with the state when the stepper fails (``recover``), its checkpoint and its
 dataset. ``run`` and ``resume`` below do the rest the same way for every model: the output
 folder, the saved namelist, the run folder, checkpoints, stop-on-signal (through
-``pywrap.session.ModelSession``) and progress as a callback ``progress(t, t_end, nstep)``
+``pywrap.runtime.session.ModelSession``) and progress as a callback ``progress(t, t_end, nstep)``
 called after every call of the stepper.
 """
 
@@ -21,13 +21,14 @@ from typing import Any, Protocol
 import numpy as np
 import xarray as xr
 
-from .. import cases, checkpoint
+from .. import cases
 from .. import io as pio
 from ..config import Schema
 from ..errors import SolverError
-from ..progress import ProgressLine
-from ..runfolder import RunFolder, hold, start_fresh
-from ..session import ModelSession, checkpoint_to_resume
+from . import checkpoint
+from .progress import ProgressLine
+from .runfolder import RunFolder, hold, start_fresh
+from .session import ModelSession, checkpoint_to_resume
 
 Namelist = dict[str, dict[str, Any]]
 ProgressCallback = Callable[[float, float, int], None]
@@ -116,7 +117,7 @@ def progress_callback(progress: ProgressArg, label: str, default: bool
 def execute(run: ModelRun, out_dir: Path | None, progress: ProgressCallback | None,
             folder: RunFolder | None, resumed: bool) -> xr.Dataset:
     """Advance a run from stop to stop to its t_end; the final dataset (written to
-    out_dir/<model>.nc). Checkpoints, status and stop requests: pywrap.session."""
+    out_dir/<model>.nc). Checkpoints, status and stop requests: pywrap.runtime.session."""
     with ModelSession(run, out_dir, folder, resumed) as session:
         for stop in run.stops():
             try:
@@ -177,7 +178,7 @@ def resume(model: Model, out_dir: str | os.PathLike[str], t_end: float | None = 
            say: Callable[[str], None] | None = None) -> xr.Dataset:
     """Continue the run in out_dir from its newest readable checkpoint, to t_end (default
     the run's own). Outputs after the checkpoint are replaced, those before it kept.
-    The caller holds the folder (pywrap.runfolder.holding)."""
+    The caller holds the folder (pywrap.runtime.runfolder.holding)."""
     out = Path(out_dir)
     r = checkpoint_to_resume(out, model.name, t_end, say,
                              restore=lambda ckpt: model.restore(ckpt, t_end)).restored

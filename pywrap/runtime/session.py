@@ -3,9 +3,9 @@
 Both steppers keep no state between calls: the model state is Python's, so after any
 call (an output boundary) the run can be saved whole. A ``ModelSession`` does that:
 
-- every ``checkpoint_every`` wall-clock seconds it writes a checkpoint (pywrap.checkpoint)
+- every ``checkpoint_every`` wall-clock seconds it writes a checkpoint (pywrap.runtime.checkpoint)
   and the results so far (``DIR/<model>.nc``), both atomically, and updates the status file
-  (pywrap.runfolder);
+  (pywrap.runtime.runfolder);
 - on SIGINT or SIGTERM (handlers installed for the duration of the run by
   ``stop_on_signals``, the previous ones restored after) it lets the current call finish,
   saves the same way and raises RunInterruptedError;
@@ -31,9 +31,9 @@ from typing import Any, Protocol
 import numpy as np
 import xarray as xr
 
+from .. import io as pio
+from ..errors import CaseError, DiskFullError, RunInterruptedError, SolverError
 from . import checkpoint
-from . import io as pio
-from .errors import CaseError, DiskFullError, RunInterruptedError, SolverError
 from .runfolder import RunFolder, read_status
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)

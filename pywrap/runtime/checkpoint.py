@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from . import io as pio
-from .errors import PywrapError
+from .. import io as pio
+from ..errors import PywrapError
 
 FORMAT = "pywrap-checkpoint"
 VERSION = 1

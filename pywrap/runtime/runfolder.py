@@ -46,8 +46,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, TypeVar
 
-from . import io as pio
-from .errors import CaseError, DiskFullError
+from .. import io as pio
+from ..errors import CaseError, DiskFullError
 
 FORMAT = "pywrap-status"
 VERSION = 1
