@@ -17,6 +17,8 @@ from .threads import set_wait_policy
 MOVED = {
     "session": "runtime.session", "checkpoint": "runtime.checkpoint",
     "runfolder": "runtime.runfolder", "progress": "runtime.progress",
+    "compare": "analysis.compare", "plots": "analysis.plots", "matching": "analysis.matching",
+    "animate": "analysis.animate", "vtk": "analysis.vtk",
 }
 
 

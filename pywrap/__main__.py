@@ -10,7 +10,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from . import limits, matching, registry
+from . import limits, registry
+from .analysis import matching
 from .errors import PywrapError, RunInterruptedError
 from .pipeline import (
     ProgressLine,  # noqa: F401  (the progress callback, here for its users)

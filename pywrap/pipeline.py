@@ -4,7 +4,7 @@ model, run both and compare them, resume, status, compare, plot, export-vtk, ani
 Models are looked up in pywrap.registry; each runs through its module's ``run`` /
 ``resume`` (the one loop of pywrap.runtime.model). run-both is written for the pair of
 pywrap.registry.PAIR: the paddle model, whose incident wave the source model is matched
-to (pywrap.matching), and the source model.
+to (pywrap.analysis.matching), and the source model.
 """
 
 from __future__ import annotations
@@ -19,8 +19,9 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from . import __version__, cases, limits, matching, registry
+from . import __version__, cases, limits, registry
 from . import io as pio
+from .analysis import matching
 from .errors import CaseError, PywrapError, RunInterruptedError, SolverError
 from .runtime import checkpoint
 from .runtime.progress import JobProgress, ProgressLine
@@ -120,7 +121,7 @@ def _check_times(times: Sequence[float] | None, t_end: float) -> None:
 
 def _compare(out: Path, times: Sequence[float] | None, say) -> tuple:
     """Read a run folder, write comparison.nc and print the metric table."""
-    from . import compare as cmp_mod
+    from .analysis import compare as cmp_mod
 
     bous, sph = _read_pair(out)
     if times is not None:
@@ -152,7 +153,7 @@ def _checked(work: Any, out: Path) -> Any:
 
 
 def _compare_and_plot(out: Path, times: Sequence[float] | None, log: RunLog | None) -> None:
-    from . import plots
+    from .analysis import plots
 
     say = log.say if log is not None else print
     bous, sph, cmp = _compare(out, times, say)
@@ -203,7 +204,7 @@ def _match_line(m: matching.Match) -> str:
 
 
 def _sph_early_window(sph_nml: dict) -> tuple[float, float]:
-    from .compare import sph_early_window
+    from .analysis.compare import sph_early_window
 
     return sph_early_window(sph_nml)
 
@@ -212,7 +213,7 @@ def _bous_from_record(case: cases.Case, overrides: Sequence[str], t_end: float, 
                       folder: RunFolder, say) -> Any:
     """--match record: fit the SPH wave at x_ref over its early record, aim the source at
     it, run the Boussinesq half on the SPH clock."""
-    from .compare import sph_early_record
+    from .analysis.compare import sph_early_record
 
     m = matching.read(out)
     if m is None:
@@ -485,14 +486,14 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    from . import plots
+    from .analysis import plots
 
     out = _run_folder(args.dir)
     bous, sph = _read_pair(out)  # damaged results refused before the folder is touched
     if (out / "comparison.nc").is_file():
         cmp = pio.read_netcdf(out / "comparison.nc")
     else:
-        from . import compare as cmp_mod
+        from .analysis import compare as cmp_mod
 
         cmp = _checked(lambda: cmp_mod.compare(bous, sph, match=matching.read(out)), out)
     with hold(out):  # not while a run writes the folder
@@ -502,8 +503,8 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_export_vtk(args: argparse.Namespace) -> int:
-    from . import vtk
-    from .animate import FrameBar
+    from .analysis import vtk
+    from .analysis.animate import FrameBar
 
     bars: dict[str, FrameBar] = {}
 
@@ -517,7 +518,7 @@ def cmd_export_vtk(args: argparse.Namespace) -> int:
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
-    from . import animate
+    from .analysis import animate
 
     path = animate.animate(args.dir, args.model, args.out, fps=args.fps, every=args.every,
                            t_start=args.t_start, t_end=args.t_end, fmt=args.format)

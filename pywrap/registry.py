@@ -86,7 +86,7 @@ MODELS: dict[str, ModelEntry] = {
 }
 
 # run-both: the model with the paddle, whose wave the other one's source is matched to
-# (pywrap.matching), and the other one; compare and plot read the pair's results
+# (pywrap.analysis.matching), and the other one; compare and plot read the pair's results
 PADDLE = "sph"
 SOURCE = "boussinesq"
 PAIR = (SOURCE, PADDLE)  # the order run-both runs them in (the SPH record first with

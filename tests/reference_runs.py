@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from pywrap import boussinesq, sph
-from pywrap.compare import compare
+from pywrap.analysis.compare import compare
 
 REFERENCE_DIR = Path(__file__).resolve().parent / "reference"
 T_END = 2.8  # two wave periods: the source ramp and the first waves on the flat bed

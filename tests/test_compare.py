@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pywrap.compare import compare, metrics_table, wave_height
+from pywrap.analysis.compare import compare, metrics_table, wave_height
 
 T = 1.4
 A = 0.01

@@ -13,8 +13,9 @@ import pytest
 from conftest import coarse_sph_args
 from PIL import Image
 
-from pywrap import io, vtk
+from pywrap import io
 from pywrap.__main__ import main
+from pywrap.analysis import vtk
 
 
 @pytest.fixture(scope="module")

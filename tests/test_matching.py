@@ -1,4 +1,4 @@
-"""The matched incident wave (pywrap.matching).
+"""The matched incident wave (pywrap.analysis.matching).
 
 - Paddle transfer function H/S against tests/data/wavemaker_transfer_functions.csv (Biesel
   1951 piston and bed-hinged flap; Dean & Dalrymple 1991 sec. 6.2), and the piston-flap of
@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pywrap import boussinesq, matching
+from pywrap import boussinesq
+from pywrap.analysis import matching
 
 DATA = Path(__file__).parent / "data" / "wavemaker_transfer_functions.csv"
 G = 9.81

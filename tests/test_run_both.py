@@ -17,8 +17,8 @@ import xarray as xr
 from conftest import coarse_sph_args
 
 from pywrap.__main__ import main
+from pywrap.analysis.plots import FIGURES
 from pywrap.io import read_netcdf
-from pywrap.plots import FIGURES
 
 COARSE = coarse_sph_args()
 NOTEBOOK = Path(__file__).resolve().parent.parent / "tools" / "compare_runs.ipynb"
@@ -108,7 +108,7 @@ def _piston_flap_height(run_dir: Path) -> float:
     stroke profile S(z) = S (z + l)/(z_p + l) over the depth (z above the bed, l the pivot
     depth below it, z_p = paddle_SWL): H = 4 sinh(kd) k int_0^d S(z) cosh(kz) dz /
     (sinh 2kd + 2kd) (a piston, S(z) = S, gives 4 sinh^2 kd / (sinh 2kd + 2kd)), by
-    quadrature, independently of pywrap.matching."""
+    quadrature, independently of pywrap.analysis.matching."""
     import f90nml
     from scipy.integrate import quad
     from scipy.optimize import brentq
@@ -152,7 +152,7 @@ def test_existing_run_is_refused_without_overwrite(run_dir: Path, capsys) -> Non
 def test_match_record_sets_the_source_from_the_sph_early_record(tmp_path: Path) -> None:
     """--match record: the SPH half runs first; the source height and phase are the first
     harmonic of the SPH eta at x = 0.5 m over 3.15-4.6 s (before the beach's reflection)."""
-    from pywrap import compare, matching
+    from pywrap.analysis import compare, matching
     from pywrap.io import read_netcdf
 
     out = tmp_path / "rec"

@@ -1,4 +1,4 @@
-"""The SPH shoreline and run-up estimator (pywrap.compare) on a solitary wave whose run-up
+"""The SPH shoreline and run-up estimator (pywrap.analysis.compare) on a solitary wave whose run-up
 is known: Synolakis (1987, J. Fluid Mech. 185, eq. 4.5; the NTHMP benchmark 1 law)
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) for a non-breaking solitary wave on a plane beach,
 non-breaking for H/d < 0.818 (cot beta)^(-10/9).
@@ -24,7 +24,8 @@ import math
 import numpy as np
 import pytest
 
-from pywrap import compare, sph
+from pywrap import sph
+from pywrap.analysis import compare
 
 D, HD, COT, DX = 0.2, 0.15, 2.75, 0.01
 

@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 from pywrap import boussinesq
-from pywrap.compare import wave_height
+from pywrap.analysis.compare import wave_height
 from pywrap.errors import SolverError
 
 PERIOD = 1.4

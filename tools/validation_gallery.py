@@ -28,7 +28,7 @@ import numpy as np  # noqa: E402
 from pywrap import boussinesq as pb  # noqa: E402
 from pywrap import boussinesq_config as bc  # noqa: E402
 from pywrap import sph  # noqa: E402
-from pywrap.compare import wave_height  # noqa: E402
+from pywrap.analysis.compare import wave_height  # noqa: E402
 from pywrap.config import validate  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent

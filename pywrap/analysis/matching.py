@@ -26,7 +26,7 @@ paddle formulas.
   H_source = H_S.
 - ``fit_wave`` measures H and phi of a record by least squares on one harmonic. Method
   'record' takes the target from the SPH run's own early record at x_ref (before the beach's
-  reflection returns: ``pywrap.compare.sph_early_record``) instead of the theory; run-both
+  reflection returns: ``pywrap.analysis.compare.sph_early_record``) instead of the theory; run-both
   then runs the SPH model first.
 """
 
@@ -42,7 +42,7 @@ import f90nml
 import numpy as np
 import xarray as xr
 
-from .errors import CaseError
+from ..errors import CaseError
 
 MATCH_FILE = "matching.nml"
 METHODS = ("theory", "record")  # run-both --match; --no-match records 'none'
@@ -138,8 +138,8 @@ def paddle(nml: Mapping[str, Mapping[str, Any]]) -> Paddle:
 
 def boussinesq_wavenumber(period: float, depth: float, g: float, beta: float) -> float:
     """k of the Boussinesq model's own linear dispersion relation (its Fortran Newton)."""
-    from .boussinesq import fortran_api
-    from .errors import check_fortran
+    from ..boussinesq import fortran_api
+    from ..errors import check_fortran
 
     k, ierr, errmsg = fortran_api().wavenumber(2.0 * math.pi / period, depth, g, beta)
     check_fortran(ierr, errmsg, "boussinesq")
@@ -211,7 +211,7 @@ def match(sph_nml: Mapping[str, Mapping[str, Any]], bous_nml: Mapping[str, Mappi
 
 def time_step(bous_nml: Mapping[str, Mapping[str, Any]]) -> float:
     """The Boussinesq run's time step (the clock lead is a whole number of them)."""
-    from .boussinesq_config import time_step
+    from ..boussinesq_config import time_step
 
     return time_step(dict(bous_nml), float(bous_nml["bathymetry"]["depth"]))  # type: ignore
 
@@ -236,7 +236,7 @@ def unmatched(sph_nml: Mapping[str, Mapping[str, Any]],
               bous_nml: Mapping[str, Mapping[str, Any]], x_ref: float = X_REF) -> Match:
     """The case's own Boussinesq source (no clock lead) with the theory's target beside it:
     what run-both --no-match records."""
-    from .boussinesq_config import wave_height
+    from ..boussinesq_config import wave_height
 
     m = match(sph_nml, bous_nml, x_ref)
     h = wave_height(dict(bous_nml))  # type: ignore[arg-type]

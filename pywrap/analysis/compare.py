@@ -31,8 +31,9 @@ import f90nml
 import numpy as np
 import xarray as xr
 
-from . import __version__, matching
-from .errors import CaseError
+from .. import __version__
+from ..errors import CaseError
+from . import matching
 
 PAPER_TIMES = (28.0, 28.7, 29.4)
 FLAT_GAUGES = (0.25, 0.5, 0.75)  # m: flat-bed gauges of the incident-wave check

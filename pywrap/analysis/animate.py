@@ -22,9 +22,9 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 from matplotlib import animation  # noqa: E402
 
-from . import io as pio  # noqa: E402
+from .. import io as pio  # noqa: E402
+from ..errors import CaseError  # noqa: E402
 from .compare import SphGeometry  # noqa: E402
-from .errors import CaseError  # noqa: E402
 
 MODELS = ("sph", "boussinesq", "both")
 

@@ -28,8 +28,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import xarray as xr
 
-from . import io as pio
-from .errors import CaseError
+from .. import io as pio
+from ..errors import CaseError
 
 SPH_FIELDS = ("u", "w", "rho", "p", "kind", "surface")
 BOUS_COLUMN_FIELDS = ("eta", "u", "breaking", "wet", "nu_breaking")
