@@ -15,6 +15,9 @@ from .threads import set_wait_policy
 # names of the modules moved into pywrap.runtime, pywrap.analysis and pywrap.models.
 # Each is the moved module itself (monkeypatching one patches the other).
 MOVED = {
+    "sph": "models.sph.model", "boussinesq": "models.boussinesq.model",
+    "sph_config": "models.sph.config", "sph_geometry": "models.sph.geometry",
+    "probes": "models.sph.probes", "boussinesq_config": "models.boussinesq.config",
     "session": "runtime.session", "checkpoint": "runtime.checkpoint",
     "runfolder": "runtime.runfolder", "progress": "runtime.progress",
     "compare": "analysis.compare", "plots": "analysis.plots", "matching": "analysis.matching",

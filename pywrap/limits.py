@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import CaseError
-from .sph_config import kernel_support
+from .models.sph.config import kernel_support
 
 MAX_PARTICLES = 2_000_000  # more needs --force
 # bytes one particle holds at every output: x, z, u, w, rho, p as float32, kind and the
@@ -90,7 +90,7 @@ def check_sph(nml: dict[str, dict[str, Any]]) -> None:
 
 def size_sph(nml: dict[str, dict[str, Any]]) -> Size:
     """Particles and memory of an SPH run, estimated from the namelist (an upper bound of
-    the lattice pywrap.sph_geometry builds: fluid boxes, bed, walls and paddle layers)."""
+    the lattice pywrap.models.sph.geometry builds: fluid boxes, bed, walls and paddle layers)."""
     d, geo, ph, wm, out = (nml[k] for k in ("domain", "geometry", "physics", "wavemaker",
                                             "output"))
     dx = d["dx"]

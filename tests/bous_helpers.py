@@ -8,8 +8,8 @@ import numpy as np
 from conftest import read_csv  # noqa: F401  (the shared reader, for older imports)
 
 from pywrap import boussinesq as pb
-from pywrap import boussinesq_config as bc
 from pywrap.config import validate
+from pywrap.models.boussinesq import config as bc
 
 
 def flat_setup(length: float, dx: float, depth: float, **groups: dict[str, Any]):

@@ -49,8 +49,8 @@ def test_cases_lists_every_case(capsys: pytest.CaptureFixture[str]) -> None:
 def test_every_case_validates(name: str, model: str, tmp_path: Path) -> None:
     """Every namelist of every case passes all checks and makes a model with water in it;
     its saved form (what a run writes as <model>.nml) reads back to the same settings."""
-    from pywrap import boussinesq_config as bc
     from pywrap import sph
+    from pywrap.models.boussinesq import config as bc
 
     if model == "boussinesq":
         c, nml = cases.load(name, model, bc.SCHEMA)
@@ -68,7 +68,7 @@ def test_every_case_validates(name: str, model: str, tmp_path: Path) -> None:
 
 
 def test_plane_beach_is_the_paper_setup() -> None:
-    from pywrap import boussinesq_config as bc
+    from pywrap.models.boussinesq import config as bc
 
     c, nml = cases.load("plane_beach", "boussinesq", bc.SCHEMA)
     x = bc.grid_x(nml)

@@ -28,11 +28,11 @@ from pathlib import Path
 import pytest
 
 from pywrap import boussinesq, cases, sph
-from pywrap import boussinesq_config as bc
-from pywrap import sph_config as sc
 from pywrap.__main__ import main
 from pywrap.config import Param
 from pywrap.errors import CaseError
+from pywrap.models.boussinesq import config as bc
+from pywrap.models.sph import config as sc
 from pywrap.runtime import model as runtime
 
 SEED = 14

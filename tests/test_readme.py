@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from pywrap import boussinesq_config as bc
 from pywrap import cases
-from pywrap import sph_config as sc
 from pywrap.config import markdown_table
+from pywrap.models.boussinesq import config as bc
+from pywrap.models.sph import config as sc
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"

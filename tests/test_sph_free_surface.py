@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pywrap import sph
-from pywrap.sph_geometry import FLUID
+from pywrap.models.sph.geometry import FLUID
 
 
 def _state():

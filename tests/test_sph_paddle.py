@@ -10,7 +10,7 @@ paddle alone (one far fluid particle keeps the time step at Case 3's value).
 Fill: counts by kind are SPHysics' generator's for Case 3 (4063 = 3645 fluid + 387 fixed + 31
 paddle) and for Case 3 with stroke 0.02 m (4221, the paper's count, Fraga Filho et al. 2014);
 positions and densities below are worked out by hand from the generator's rules (see
-pywrap/sph_geometry.py, sphysics_fill): X_c = 0.13 m, paddle_SWL = 0.15 m, flap_length =
+pywrap/models/sph/geometry.py, sphysics_fill): X_c = 0.13 m, paddle_SWL = 0.15 m, flap_length =
 0.1344 m, S = 0.2422 m, dx = 0.01 m, beach tan(4.2364 deg) from x = 1.01 m.
 """
 
@@ -23,7 +23,7 @@ import pytest
 
 from pywrap import sph
 from pywrap.errors import CaseError
-from pywrap.sph_geometry import FIXED, FLUID, MOVING, Particles, build_particles
+from pywrap.models.sph.geometry import FIXED, FLUID, MOVING, Particles, build_particles
 
 XC, SWL, FLAP, S, T = 0.13, 0.15, 0.1344, 0.2422, 1.4
 TAN = math.tan(math.radians(4.2364))

@@ -128,8 +128,8 @@ def test_probe_reaches_the_whole_kernel_support(kernel: str) -> None:
     """The probe's kernel sum over a lattice equals the direct sum of W V over every
     particle (kernel_values, no cut-off of ours): the reach is the kernel's own support
     (3h for gaussian_3h, 2h for the others)."""
-    from pywrap import probes
-    from pywrap.sph_config import KERNELS
+    from pywrap.models.sph import probes
+    from pywrap.models.sph.config import KERNELS
 
     dx, h = 0.01, 0.013
     i = np.arange(-6, 7)

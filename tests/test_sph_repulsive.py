@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from pywrap import sph
-from pywrap.sph_geometry import FIXED, FLUID
+from pywrap.models.sph.geometry import FIXED, FLUID
 
 G = 9.81
 

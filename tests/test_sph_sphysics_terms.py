@@ -19,7 +19,7 @@ import pytest
 
 from pywrap import sph
 from pywrap.errors import CaseError
-from pywrap.sph_geometry import FIXED, FLUID, MOVING
+from pywrap.models.sph.geometry import FIXED, FLUID, MOVING
 
 G = 9.81
 

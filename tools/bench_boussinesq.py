@@ -19,8 +19,8 @@ import sys
 import time
 
 from pywrap import boussinesq, cases
-from pywrap import boussinesq_config as bc
 from pywrap.errors import SolverError
+from pywrap.models.boussinesq import config as bc
 
 
 def overrides_for(factor: int, dt: float, scale_dt: bool) -> tuple[list[str], float, int]:

@@ -26,10 +26,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pywrap import boussinesq as pb  # noqa: E402
-from pywrap import boussinesq_config as bc  # noqa: E402
 from pywrap import sph  # noqa: E402
 from pywrap.analysis.compare import wave_height  # noqa: E402
 from pywrap.config import validate  # noqa: E402
+from pywrap.models.boussinesq import config as bc  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data"

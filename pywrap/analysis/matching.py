@@ -138,8 +138,8 @@ def paddle(nml: Mapping[str, Mapping[str, Any]]) -> Paddle:
 
 def boussinesq_wavenumber(period: float, depth: float, g: float, beta: float) -> float:
     """k of the Boussinesq model's own linear dispersion relation (its Fortran Newton)."""
-    from ..boussinesq import fortran_api
     from ..errors import check_fortran
+    from ..models.boussinesq.model import fortran_api
 
     k, ierr, errmsg = fortran_api().wavenumber(2.0 * math.pi / period, depth, g, beta)
     check_fortran(ierr, errmsg, "boussinesq")
@@ -211,7 +211,7 @@ def match(sph_nml: Mapping[str, Mapping[str, Any]], bous_nml: Mapping[str, Mappi
 
 def time_step(bous_nml: Mapping[str, Mapping[str, Any]]) -> float:
     """The Boussinesq run's time step (the clock lead is a whole number of them)."""
-    from ..boussinesq_config import time_step
+    from ..models.boussinesq.config import time_step
 
     return time_step(dict(bous_nml), float(bous_nml["bathymetry"]["depth"]))  # type: ignore
 
@@ -236,7 +236,7 @@ def unmatched(sph_nml: Mapping[str, Mapping[str, Any]],
               bous_nml: Mapping[str, Mapping[str, Any]], x_ref: float = X_REF) -> Match:
     """The case's own Boussinesq source (no clock lead) with the theory's target beside it:
     what run-both --no-match records."""
-    from ..boussinesq_config import wave_height
+    from ..models.boussinesq.config import wave_height
 
     m = match(sph_nml, bous_nml, x_ref)
     h = wave_height(dict(bous_nml))  # type: ignore[arg-type]

@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .config import Param, Schema
-from .errors import CaseError
+from ...config import Param, Schema
+from ...errors import CaseError
 
 KERNELS = ("cubic", "wendland", "gaussian", "quadratic", "gaussian_3h")  # code = index + 1
 # SPHysics v2.2's schemes, then ours (the symplectic step with one evaluation)

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from .config import Param, Schema, range_error
-from .errors import CaseError
+from ...config import Param, Schema, range_error
+from ...errors import CaseError
 
 MODEL = "boussinesq"
 MIN_POINTS = 10  # the 5-point stencils (eqs. 30-31) need room away from both ends

@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import CaseError
-from .sph_config import kernel_support
+from ...errors import CaseError
+from .config import kernel_support
 
 FLUID, FIXED, MOVING, REMOVED = 0, 1, 2, -1
 

@@ -34,16 +34,17 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from . import __version__, cases, probes
-from .config import apply_overrides, validate
-from .errors import CaseError, SolverError, check_fortran
-from .limits import check_sph
-from .runtime import checkpoint
-from .runtime import model as runtime
-from .runtime.model import ProgressArg
-from .runtime.progress import ProgressLine
-from .runtime.runfolder import RunFolder, holding
-from .sph_config import (
+from ... import __version__, cases
+from ...config import apply_overrides, validate
+from ...errors import CaseError, SolverError, check_fortran
+from ...limits import check_sph
+from ...runtime import checkpoint
+from ...runtime import model as runtime
+from ...runtime.model import ProgressArg
+from ...runtime.progress import ProgressLine
+from ...runtime.runfolder import RunFolder, holding
+from . import probes
+from .config import (
     BOUNDARIES,
     DENSITY_DIFFUSIONS,
     ETA_METHODS,
@@ -58,7 +59,7 @@ from .sph_config import (
     default_viscosity,
     kernel_support,
 )
-from .sph_geometry import FLUID, REMOVED, Particles, bed_height, build_particles
+from .geometry import FLUID, REMOVED, Particles, bed_height, build_particles
 
 MODEL = "sph"
 _ETA_DOC = {
@@ -72,7 +73,7 @@ SURFACE_DIVR = 1.5  # div r below which a fluid particle is on the free surface 
 
 
 def _api():
-    from . import _sph  # built by meson from fortran/sph
+    from ... import _sph  # built by meson from fortran/sph
 
     return _sph.sph_api
 

@@ -21,13 +21,13 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from . import __version__, cases
-from . import boussinesq_config as bc
-from .errors import SolverError, check_fortran
-from .runtime import checkpoint
-from .runtime import model as runtime
-from .runtime.model import ProgressArg
-from .runtime.runfolder import RunFolder, holding
+from ... import __version__, cases
+from ...errors import SolverError, check_fortran
+from ...runtime import checkpoint
+from ...runtime import model as runtime
+from ...runtime.model import ProgressArg
+from ...runtime.runfolder import RunFolder, holding
+from . import config as bc
 
 MODEL = bc.MODEL
 # progress(t, t_end, nstep) is called after every call of the Fortran stepper
@@ -37,7 +37,7 @@ Progress = Callable[[float, float, int], None]
 @functools.cache
 def fortran_api() -> Any:
     """The f2py module of the Boussinesq model."""
-    from . import _boussinesq  # type: ignore[attr-defined]  # f2py extension, no stubs
+    from ... import _boussinesq  # type: ignore[attr-defined]  # f2py extension, no stubs
 
     api = _boussinesq.boussinesq_api
     if not hasattr(api, "advance"):

@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .errors import CaseError
-from .sph_config import KERNELS, kernel_support
+from ...errors import CaseError
+from .config import KERNELS, kernel_support
 
 FIELDS = ("p", "u", "w", "rho")
 
@@ -58,7 +58,7 @@ def interpolate(x: np.ndarray, z: np.ndarray, mass: np.ndarray, rho: np.ndarray,
                 kernel: int, h: float) -> dict[str, np.ndarray]:
     """Shepard-normalised kernel interpolation of fields (particle arrays) at pts (n, 2),
     over the fluid particles (kind 0); also 'kernel_sum'. NaN where no fluid is in reach."""
-    from . import _sph
+    from ... import _sph
 
     api = _sph.sph_api
     fluid = np.flatnonzero(kind == 0)
