@@ -303,6 +303,201 @@ def _fits(t: np.ndarray, series: Sequence[np.ndarray], T: float) -> np.ndarray:
     return np.array([matching.fit_wave(t, e, T) for e in series])
 
 
+@dataclass
+class _Common:
+    """Both models on the common grid: the Boussinesq points inside the SPH tank (x) and
+    the SPH output times inside the Boussinesq run (t_all); eta_b NaN where dry."""
+
+    geo: SphGeometry
+    T: float
+    x: np.ndarray
+    inside: np.ndarray  # bool over bous.x: the points of x
+    t_all: np.ndarray
+    eta_b: np.ndarray  # (t_all, x)
+    eta_s: np.ndarray  # (t_all, x)
+    win: np.ndarray  # bool over t_all: the last n_win whole periods
+    n_win: int
+
+    @property
+    def tw(self) -> np.ndarray:
+        return self.t_all[self.win]
+
+
+def _common_grid(bous: xr.Dataset, sph: xr.Dataset) -> tuple[np.ndarray, np.ndarray,
+                                                              np.ndarray]:
+    """x (Boussinesq points inside the SPH domain), their mask and the common times."""
+    x_lo, x_hi = float(sph.x_eta.min()), float(sph.x_eta.max())
+    xb = bous.x.values
+    inside = (xb >= x_lo - 1e-9) & (xb <= x_hi + 1e-9)
+    x = xb[inside]
+    if x.size < 2:
+        raise CaseError(f"the models share no x range (SPH {x_lo:g}..{x_hi:g} m)")
+    t_all = _common_times(bous, sph)
+    if t_all.size < 2:
+        raise CaseError("the two runs share no output times")
+    return x, inside, t_all
+
+
+def _common_fields(bous: xr.Dataset, sph: xr.Dataset, geo: SphGeometry, T: float,
+                   x: np.ndarray, inside: np.ndarray, t_all: np.ndarray, n_periods: int
+                   ) -> _Common:
+    """Both eta on the common grid and the window of the last n_periods whole periods."""
+    eta_b = bous.eta.isel(x=np.flatnonzero(inside))
+    wet_b = bous.wet.isel(x=np.flatnonzero(inside))
+    eta_b_t = np.where(_in_time(wet_b.astype(float), t_all) > 0.5,
+                       _in_time(eta_b, t_all, "cubic"), np.nan)
+    eta_s_t = sph.eta.sel(time=t_all).interp(x_eta=x).values
+    n_avail = int((t_all[-1] - t_all[0] + 1e-9) // T)
+    if n_avail < 1:
+        raise CaseError(f"the runs share {t_all[-1] - t_all[0]:g} s of output; the comparison "
+                        f"needs at least one wave period ({T:g} s): allowed --t-end > {T:g} s")
+    n_win = min(n_periods, n_avail)
+    start = t_all[t_all <= t_all[-1] - n_win * T + 1e-9][-1]  # whole periods in the window
+    win = t_all >= start - 1e-9
+    return _Common(geo, T, x, inside, t_all, eta_b_t, eta_s_t, win, n_win)
+
+
+def _heights_and_levels(c: _Common) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """H(x) and the mean water level of each model over the window."""
+    tw = c.tw
+    h_b = wave_height(tw, c.eta_b[c.win], c.T)
+    h_s = wave_height(tw, c.eta_s[c.win], c.T)
+    with warnings.catch_warnings():  # points never wet in the window stay NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        mwl_b = np.nanmean(c.eta_b[c.win], axis=0)
+        mwl_s = np.nanmean(c.eta_s[c.win], axis=0)
+    return h_b, h_s, mwl_b, mwl_s
+
+
+def _breaking(bous: xr.Dataset, c: _Common, h_b: np.ndarray, h_s: np.ndarray
+              ) -> tuple[dict[str, float], float]:
+    """Breaking point: position of the largest H on the beach (seaward of it the SPH
+    paddle's near field would win); the Boussinesq onset from its flag."""
+    x, tw = c.x, c.tw
+    beach = x >= c.geo.beach_x0
+    xbreak = {m: float(x[beach][int(np.nanargmax(h[beach]))])
+              for m, h in (("boussinesq", h_b), ("sph", h_s))}
+    flag = bous.breaking.isel(x=np.flatnonzero(c.inside)).sel(
+        time=slice(tw[0] - 1e-9, tw[-1] + 1e-9)).max("time").values
+    onset_b = float(x[np.flatnonzero(flag > 0)[0]]) if np.any(flag > 0) else math.nan
+    return xbreak, onset_b
+
+
+@dataclass
+class _Shorelines:
+    bous: xr.DataArray
+    sph: np.ndarray
+    runup: dict[str, float]
+    mean: list[float]  # over the window: set-up at the shore
+    swash: list[float]  # range over the window
+
+
+def _shorelines(bous: xr.Dataset, sph: xr.Dataset, c: _Common) -> _Shorelines:
+    """Run-up and the shoreline series of both models, and their mean and range over the
+    window."""
+    tw = c.tw
+    shore_b = bous.shoreline_elevation
+    shore_s = _shoreline_sph(sph, c.geo)
+    runup = {"boussinesq": float(np.nanmax(shore_b.values)), "sph": float(np.nanmax(shore_s))}
+    tb_shore = bous[shore_b.dims[0]].values
+    in_b = (tb_shore >= tw[0] - 1e-9) & (tb_shore <= tw[-1] + 1e-9)
+    in_s = (sph.time.values >= tw[0] - 1e-9) & (sph.time.values <= tw[-1] + 1e-9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        shore_win = [shore_b.values[in_b], shore_s[in_s]]
+        shore_mean = [float(np.nanmean(v)) for v in shore_win]
+        swash = [float(np.nanmax(v) - np.nanmin(v)) for v in shore_win]
+    return _Shorelines(shore_b, shore_s, runup, shore_mean, swash)
+
+
+def _phase_lags(c: _Common, st: np.ndarray) -> tuple[list[float], float]:
+    """Time by which SPH lags the Boussinesq model at the stations (within half a period);
+    and the output interval."""
+    tw = c.tw
+    dt_out = float(np.median(np.diff(tw)))
+    lag = []
+    for xs in st:
+        j = int(np.argmin(np.abs(c.x - xs)))
+        lag.append(_lag(c.eta_b[c.win][:, j], c.eta_s[c.win][:, j], dt_out, 0.5 * c.T))
+    T = c.T
+    lag = [(v + 0.5 * T) % T - 0.5 * T if math.isfinite(v) else v for v in lag]
+    return lag, dt_out
+
+
+def _error_norms(c: _Common, xbreak: dict[str, float], lag: list[float], h_b: np.ndarray,
+                 h_s: np.ndarray) -> tuple[np.ndarray, float]:
+    """RMSE, bias and correlation by region (flat bed, slope seaward of breaking, surf and
+    swash zone) of eta, of H and of eta with SPH shifted back by the median station lag
+    (shape apart from phase): (region, quantity, norm); and the breaking x of the regions."""
+    x, tw, win = c.x, c.tw, c.win
+    x_break = min(xbreak.values())
+    masks = {
+        "flat": x < c.geo.beach_x0,
+        "slope": (x >= c.geo.beach_x0) & (x < x_break),
+        "surf": x >= x_break,
+    }
+    lag_all = float(np.nanmedian(lag)) if np.isfinite(lag).any() else 0.0
+    eta_s_aligned = np.stack([np.interp(tw + lag_all, c.t_all, c.eta_s[:, j], left=np.nan,
+                                        right=np.nan) for j in range(x.size)], axis=1)
+    norms = np.full((len(REGIONS), 3, 3), np.nan)  # region, (eta, H, eta aligned), norms
+    for r, name in enumerate(REGIONS):
+        m = masks[name]
+        if m.any():
+            norms[r, 0] = _norms(c.eta_b[win][:, m].ravel(), c.eta_s[win][:, m].ravel())
+            norms[r, 1] = _norms(h_b[m], h_s[m])
+            norms[r, 2] = _norms(c.eta_b[win][:, m].ravel(), eta_s_aligned[:, m].ravel())
+    return norms, x_break
+
+
+@dataclass
+class _Incident:
+    xf: np.ndarray  # the flat-bed gauges inside the common grid
+    jf: list[int]
+    fit_b: np.ndarray  # (gauge, (height, phase))
+    fit_s: np.ndarray
+    flat_lag: np.ndarray
+    j_ref: int
+    early: tuple[float, float]  # the early window at x_ref
+    early_ok: bool  # it holds a whole period
+    fe: np.ndarray  # (model, (height, phase)) over the early window
+
+
+def _incident_wave(bous: xr.Dataset, sph: xr.Dataset, c: _Common,
+                   flat_gauges: Sequence[float], match: matching.Match | None,
+                   dt_out: float) -> _Incident:
+    """The incident wave on the flat bed: one-harmonic fits over the window, and at x_ref
+    over the early record (before the beach's reflection returns)."""
+    x, tw, win, T = c.x, c.tw, c.win, c.T
+    xf = np.asarray([v for v in flat_gauges if x[0] <= v < c.geo.beach_x0], dtype=float)
+    jf = [int(np.argmin(np.abs(x - v))) for v in xf]
+    fit_b = _fits(tw, [c.eta_b[win][:, j] for j in jf], T).reshape(-1, 2)
+    fit_s = _fits(tw, [c.eta_s[win][:, j] for j in jf], T).reshape(-1, 2)
+    flat_lag = ((fit_s[:, 1] - fit_b[:, 1]) / (2 * math.pi) * T + 0.5 * T) % T - 0.5 * T
+    x_ref = match.x_ref if match is not None else matching.X_REF
+    j_ref = int(np.argmin(np.abs(x - x_ref)))
+    e0, e1 = _early_window(bous, sph, c.geo, T, float(x[j_ref]))
+    early = (c.t_all >= e0) & (c.t_all <= e1)
+    ok = bool(early.sum() * dt_out >= T - 1e-9)
+    if ok:
+        fe = _fits(c.t_all[early], [c.eta_b[early, j_ref], c.eta_s[early, j_ref]], T)
+    else:
+        fe = np.full((2, 2), np.nan)
+    return _Incident(xf, jf, fit_b, fit_s, flat_lag, j_ref, (e0, e1), ok, fe)
+
+
+def _velocity_profiles(bous: xr.Dataset, sph: xr.Dataset, c: _Common, st: np.ndarray,
+                       t_pick: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """sigma levels, and u on them at the stations and compared times: the Boussinesq
+    vertical structure, SPH particles binned on the same levels."""
+    sigma = bous.sigma.values
+    xb = bous.x.values
+    jb = [int(np.argmin(np.abs(xb - xs))) for xs in st]
+    u_b = _in_time(bous.u_sigma.isel(x=jb), np.asarray(t_pick))
+    isph = [int(np.argmin(np.abs(sph.time.values - t))) for t in t_pick]
+    u_s = _sph_profiles(sph, c.geo, isph, st, sigma, sph.eta)
+    return sigma, u_b, u_s
+
+
 def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TIMES,
             n_periods: int = 5, period: float | None = None,
             stations: Sequence[float] = (0.5, 1.5, 2.5),
@@ -314,118 +509,23 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
     """
     geo = SphGeometry.of(sph)
     T = _period(bous, sph, period)
-    x_lo, x_hi = float(sph.x_eta.min()), float(sph.x_eta.max())
-    xb = bous.x.values
-    inside = (xb >= x_lo - 1e-9) & (xb <= x_hi + 1e-9)
-    x = xb[inside]
-    if x.size < 2:
-        raise CaseError(f"the models share no x range (SPH {x_lo:g}..{x_hi:g} m)")
-    t_all = _common_times(bous, sph)
-    if t_all.size < 2:
-        raise CaseError("the two runs share no output times")
+    x, inside, t_all = _common_grid(bous, sph)
     t_pick, note = _pick_times(times, t_all)
-
-    eta_b = bous.eta.isel(x=np.flatnonzero(inside))
-    wet_b = bous.wet.isel(x=np.flatnonzero(inside))
-    eta_b_t = np.where(_in_time(wet_b.astype(float), t_all) > 0.5,
-                       _in_time(eta_b, t_all, "cubic"), np.nan)
-    eta_s_t = sph.eta.sel(time=t_all).interp(x_eta=x).values
-
-    # window of the last n_periods whole periods
-    n_avail = int((t_all[-1] - t_all[0] + 1e-9) // T)
-    if n_avail < 1:
-        raise CaseError(f"the runs share {t_all[-1] - t_all[0]:g} s of output; the comparison "
-                        f"needs at least one wave period ({T:g} s): allowed --t-end > {T:g} s")
-    n_win = min(n_periods, n_avail)
-    start = t_all[t_all <= t_all[-1] - n_win * T + 1e-9][-1]  # whole periods in the window
-    win = t_all >= start - 1e-9
-    tw = t_all[win]
-    h_b = wave_height(tw, eta_b_t[win], T)
-    h_s = wave_height(tw, eta_s_t[win], T)
-    with warnings.catch_warnings():  # points never wet in the window stay NaN
-        warnings.simplefilter("ignore", RuntimeWarning)
-        mwl_b = np.nanmean(eta_b_t[win], axis=0)
-        mwl_s = np.nanmean(eta_s_t[win], axis=0)
-
-    # breaking point: position of the largest H on the beach (seaward of it the SPH paddle's
-    # near field would win); Boussinesq onset from its flag
-    beach = x >= geo.beach_x0
-    xbreak = {m: float(x[beach][int(np.nanargmax(h[beach]))])
-              for m, h in (("boussinesq", h_b), ("sph", h_s))}
-    flag = bous.breaking.isel(x=np.flatnonzero(inside)).sel(
-        time=slice(tw[0] - 1e-9, tw[-1] + 1e-9)).max("time").values
-    onset_b = float(x[np.flatnonzero(flag > 0)[0]]) if np.any(flag > 0) else math.nan
-
-    # run-up and shoreline series
-    shore_b = bous.shoreline_elevation
-    shore_s = _shoreline_sph(sph, geo)
-    runup = {"boussinesq": float(np.nanmax(shore_b.values)), "sph": float(np.nanmax(shore_s))}
-    # the shoreline over the window: its mean (set-up at the shore) and range (swash)
-    tb_shore = bous[shore_b.dims[0]].values
-    in_b = (tb_shore >= tw[0] - 1e-9) & (tb_shore <= tw[-1] + 1e-9)
-    in_s = (sph.time.values >= tw[0] - 1e-9) & (sph.time.values <= tw[-1] + 1e-9)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        shore_win = [shore_b.values[in_b], shore_s[in_s]]
-        shore_mean = [float(np.nanmean(v)) for v in shore_win]
-        swash = [float(np.nanmax(v) - np.nanmin(v)) for v in shore_win]
-
-    # phase lag at the stations
+    c = _common_fields(bous, sph, geo, T, x, inside, t_all, n_periods)
+    h_b, h_s, mwl_b, mwl_s = _heights_and_levels(c)
+    xbreak, onset_b = _breaking(bous, c, h_b, h_s)
+    shore = _shorelines(bous, sph, c)
     st = np.asarray(stations, dtype=float)
-    dt_out = float(np.median(np.diff(tw)))
-    lag = []
-    for xs in st:
-        j = int(np.argmin(np.abs(x - xs)))
-        lag.append(_lag(eta_b_t[win][:, j], eta_s_t[win][:, j], dt_out, 0.5 * T))
-    lag = [(v + 0.5 * T) % T - 0.5 * T if math.isfinite(v) else v for v in lag]
-
-    # error norms by region: flat bed, slope seaward of breaking, surf/swash zone
-    x_break = min(xbreak.values())
-    masks = {
-        "flat": x < geo.beach_x0,
-        "slope": (x >= geo.beach_x0) & (x < x_break),
-        "surf": x >= x_break,
-    }
-    # the same after shifting SPH back by the median station lag: shape apart from phase
-    lag_all = float(np.nanmedian(lag)) if np.isfinite(lag).any() else 0.0
-    eta_s_aligned = np.stack([np.interp(tw + lag_all, t_all, eta_s_t[:, j], left=np.nan,
-                                        right=np.nan) for j in range(x.size)], axis=1)
-    norms = np.full((len(REGIONS), 3, 3), np.nan)  # region, (eta, H, eta aligned), norms
-    for r, name in enumerate(REGIONS):
-        m = masks[name]
-        if m.any():
-            norms[r, 0] = _norms(eta_b_t[win][:, m].ravel(), eta_s_t[win][:, m].ravel())
-            norms[r, 1] = _norms(h_b[m], h_s[m])
-            norms[r, 2] = _norms(eta_b_t[win][:, m].ravel(), eta_s_aligned[:, m].ravel())
-
-    # incident wave on the flat bed: one-harmonic fits over the window, and at x_ref over
-    # the early record (before the beach's reflection returns)
-    xf = np.asarray([v for v in flat_gauges if x[0] <= v < geo.beach_x0], dtype=float)
-    jf = [int(np.argmin(np.abs(x - v))) for v in xf]
-    fit_b = _fits(tw, [eta_b_t[win][:, j] for j in jf], T).reshape(-1, 2)
-    fit_s = _fits(tw, [eta_s_t[win][:, j] for j in jf], T).reshape(-1, 2)
-    flat_lag = ((fit_s[:, 1] - fit_b[:, 1]) / (2 * math.pi) * T + 0.5 * T) % T - 0.5 * T
-    x_ref = match.x_ref if match is not None else matching.X_REF
-    j_ref = int(np.argmin(np.abs(x - x_ref)))
-    e0, e1 = _early_window(bous, sph, geo, T, float(x[j_ref]))
-    early = (t_all >= e0) & (t_all <= e1)
-    if early.sum() * dt_out >= T - 1e-9:
-        fe = _fits(t_all[early], [eta_b_t[early, j_ref], eta_s_t[early, j_ref]], T)
-    else:
-        fe = np.full((2, 2), np.nan)
-
-    # velocity profiles at the compared times
-    sigma = bous.sigma.values
-    jb = [int(np.argmin(np.abs(xb - xs))) for xs in st]
-    u_b = _in_time(bous.u_sigma.isel(x=jb), np.asarray(t_pick))
-    isph = [int(np.argmin(np.abs(sph.time.values - t))) for t in t_pick]
-    u_s = _sph_profiles(sph, geo, isph, st, sigma, sph.eta)
-
+    lag, dt_out = _phase_lags(c, st)
+    norms, x_break = _error_norms(c, xbreak, lag, h_b, h_s)
+    inc = _incident_wave(bous, sph, c, flat_gauges, match, dt_out)
+    sigma, u_b, u_s = _velocity_profiles(bous, sph, c, st, t_pick)
     i_pick_b = [int(np.argmin(np.abs(t_all - t))) for t in t_pick]
+    e0, e1 = inc.early
     ds = xr.Dataset(
         {
             "eta": (("model", "time_compare", "x"),
-                    np.stack([eta_b_t[i_pick_b], eta_s_t[i_pick_b]]),
+                    np.stack([c.eta_b[i_pick_b], c.eta_s[i_pick_b]]),
                     {"units": "m", "standard_name": "sea_surface_height_above_mean_sea_level",
                      "long_name": "free-surface elevation above still water at the "
                      "compared times"}),
@@ -443,17 +543,17 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
             "x_breaking_onset": ((), onset_b,
                                  {"units": "m", "long_name": "Boussinesq breaking onset: most "
                                   "seaward point flagged breaking in the window"}),
-            "runup": ("model", [runup["boussinesq"], runup["sph"]],
+            "runup": ("model", [shore.runup["boussinesq"], shore.runup["sph"]],
                       {"units": "m", "long_name": "run-up: highest shoreline elevation above "
                        "still water"}),
-            "shoreline_mean": ("model", shore_mean, {"units": "m", "long_name": "mean "
+            "shoreline_mean": ("model", shore.mean, {"units": "m", "long_name": "mean "
                                "shoreline elevation above still water over the window"}),
-            "swash_range": ("model", swash, {"units": "m", "long_name": "range (max - min) "
+            "swash_range": ("model", shore.swash, {"units": "m", "long_name": "range (max - min) "
                             "of the shoreline elevation over the window"}),
-            "shoreline_sph": ("time_sph", shore_s,
+            "shoreline_sph": ("time_sph", shore.sph,
                               {"units": "m", "long_name": "SPH shoreline elevation above still "
                                "water"}),
-            "shoreline_boussinesq": ("time_boussinesq", shore_b.values,
+            "shoreline_boussinesq": ("time_boussinesq", shore.bous.values,
                                      {"units": "m", "long_name": "Boussinesq shoreline elevation "
                                       "above still water"}),
             "phase_lag": ("station", np.asarray(lag),
@@ -477,15 +577,15 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
                             "mean difference of H(x) (SPH - Boussinesq)"}),
             "height_correlation": ("region", norms[:, 1, 2], {"units": "1", "long_name":
                                    "correlation of the two H(x) profiles"}),
-            "incident_height": (("model", "x_flat"), np.stack([fit_b[:, 0], fit_s[:, 0]]),
+            "incident_height": (("model", "x_flat"), np.stack([inc.fit_b[:, 0], inc.fit_s[:, 0]]),
                                 {"units": "m", "long_name": "height of the first harmonic of "
                                  "eta at the flat-bed gauges over the window"}),
-            "incident_phase_lag": ("x_flat", flat_lag, {"units": "s", "long_name": "time by "
+            "incident_phase_lag": ("x_flat", inc.flat_lag, {"units": "s", "long_name": "time by "
                                    "which the SPH first harmonic lags the Boussinesq one at "
                                    "the flat-bed gauges over the window"}),
-            "early_height": ("model", fe[:, 0], {"units": "m", "long_name": "incident height "
+            "early_height": ("model", inc.fe[:, 0], {"units": "m", "long_name": "incident height "
                              "at the reference gauge over the early record (first harmonic)"}),
-            "early_phase": ("model", fe[:, 1], {"units": "rad", "long_name": "incident phase "
+            "early_phase": ("model", inc.fe[:, 1], {"units": "rad", "long_name": "incident phase "
                             "phi at the reference gauge over the early record, "
                             "eta = H/2 cos(omega t - phi)"}),
             "u_sigma": (("model", "time_compare", "station", "sigma"), np.stack([u_b, u_s]),
@@ -500,10 +600,10 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
             "time_compare": ("time_compare", t_pick, {"units": "s", "long_name":
                              "compared times"}),
             "time_sph": ("time_sph", sph.time.values, {"units": "s", "standard_name": "time"}),
-            "time_boussinesq": ("time_boussinesq", bous[shore_b.dims[0]].values,
+            "time_boussinesq": ("time_boussinesq", bous[shore.bous.dims[0]].values,
                                 {"units": "s", "standard_name": "time"}),
             "station": ("station", st, {"units": "m", "long_name": "x of the stations"}),
-            "x_flat": ("x_flat", x[jf] if jf else xf, {"units": "m", "long_name":
+            "x_flat": ("x_flat", x[inc.jf] if inc.jf else inc.xf, {"units": "m", "long_name":
                        "x of the flat-bed gauges of the incident-wave check"}),
             "sigma": ("sigma", sigma, {"units": "1", "long_name": "sigma level, -1 bed, 0 "
                                        "surface", "positive": "up"}),
@@ -516,12 +616,12 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
             "pywrap_version": __version__,
             "date_created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
             "wave_period": T,
-            "window": f"{tw[0]:g} to {tw[-1]:g} s ({n_win} periods)",
+            "window": f"{c.tw[0]:g} to {c.tw[-1]:g} s ({c.n_win} periods)",
             "x_break_for_regions": x_break,
             "note": note,
-            "reference_gauge_x": float(x[j_ref]),
+            "reference_gauge_x": float(x[inc.j_ref]),
             "early_window": (f"{max(e0, float(t_all[0])):g} to {min(e1, float(t_all[-1])):g} s"
-                             if early.sum() * dt_out >= T - 1e-9 else "shorter than a period"),
+                             if inc.early_ok else "shorter than a period"),
             "clock_lead_boussinesq_s": float(bous.attrs.get(matching.CLOCK_ATTR, 0.0)),
             **({"match_method": "none"} if match is None else match.to_attrs()),
         },
