@@ -330,9 +330,10 @@ def load(
     model: str,
     schema: config.Schema,
     overrides: Overrides = None,
+    aliases: config.Aliases | None = None,
 ) -> tuple[Case, dict[str, dict[str, Any]]]:
     """The case and its validated namelist for one model, overrides applied."""
-    c, raw = read_case(case, model, overrides)
+    c, raw = read_case(case, model, overrides, aliases)
     return c, config.validate(raw, schema, model)
 
 
@@ -355,10 +356,16 @@ def read_case(
     case: str | os.PathLike[str] | Case,
     model: str,
     overrides: Overrides = None,
+    aliases: config.Aliases | None = None,
 ) -> tuple[Case, dict[str, dict[str, Any]]]:
-    """The case and its raw namelist for one model, overrides laid on top (not validated)."""
+    """The case and its raw namelist for one model, overrides laid on top (not validated);
+    aliases (config.resolve_aliases) are resolved in the file and in the overrides apart,
+    so that an override given by its alias replaces the file's value."""
     c, path = namelist_file(case, model)
-    return c, config.apply_overrides(read_namelist(path), parse_overrides(overrides, model))
+    raw = config.resolve_aliases(read_namelist(path), aliases or {}, model, f"namelist {path}")
+    ov = config.resolve_aliases(parse_overrides(overrides, model), aliases or {}, model,
+                                "overrides")
+    return c, config.apply_overrides(raw, ov)
 
 
 def namelist_text(nml: Mapping[str, Mapping[str, Any]]) -> str:

@@ -152,6 +152,27 @@ def defaults(schema: Schema) -> dict[str, dict[str, Any]]:
     return {g: {k: p.default for k, p in keys.items()} for g, keys in schema.items()}
 
 
+# the other spelling of a key -> the key of the schema: (group, key) -> (group, key)
+Aliases = Mapping[tuple[str, str], tuple[str, str]]
+
+
+def resolve_aliases(nml: Mapping[str, Mapping[str, Any]], aliases: Aliases, model: str,
+                    where: str = "namelist") -> dict[str, dict[str, Any]]:
+    """A copy of nml with each alias key moved to the schema's key (CaseError if both are
+    given); a group left empty by the move goes."""
+    out = {str(g).lower(): {str(k).lower(): v for k, v in e.items()} for g, e in nml.items()}
+    for (ag, ak), (cg, ck) in aliases.items():
+        if ak not in out.get(ag, {}):
+            continue
+        if ck in out.get(cg, {}):
+            raise CaseError(f"{model} {where}: {ag}.{ak} and {cg}.{ck} are the same setting; "
+                            "give one of them")
+        out.setdefault(cg, {})[ck] = out[ag].pop(ak)
+        if not out[ag]:
+            del out[ag]
+    return out
+
+
 def validate(nml: Mapping[str, Mapping[str, Any]], schema: Schema, model: str) -> dict:
     """Complete nml with defaults and check every entry; unknown groups/keys are errors."""
     out = defaults(schema)

@@ -262,7 +262,7 @@ def cmd_run_both(args: argparse.Namespace) -> int:
         t_end = float(nml["output"]["t_end"])
         _check_times(args.times, t_end)
         # snapshots of both models at the same times, unless told otherwise
-        if not any(o.split("=", 1)[0].strip().lower() == "output.dt_snapshot"
+        if not any(o.split("=", 1)[0].strip().lower() in ("output.dt_snapshot", "output.dt_out")
                    for o in bous_overrides):
             bous_overrides.append(f"output.dt_snapshot={nml['output']['dt_out']!r}")
     # and the Boussinesq half, all before the folder is made

@@ -63,7 +63,7 @@ def test_every_file_passes_the_cf_checker_without_errors(run_dir: Path, tmp_path
 
 def test_times_read_back_as_seconds(run_dir: Path) -> None:
     sph = io.read_netcdf(run_dir / "sph.nc")
-    for name in ("time", "time_g", "time_probe"):
+    for name in ("time", "time_gauge", "time_probe"):
         assert sph[name].attrs["units"] == "s"
         assert sph[name].dtype == np.float64
     dt_out = float(f90nml.read(run_dir / "sph.nml")["output"]["dt_out"])

@@ -302,7 +302,7 @@ def test_sph_failure_names_cause_step_time_and_keeps_the_last_good_output(
     assert _status(out)["state"] == "failed"
     assert "failed" in _status_text(out, capsys)
     ds = io.read_netcdf(out / "sph.nc")
-    assert ds.attrs["status"].startswith("stopped") and ds.time.size == 2
+    assert ds.attrs["run_status"].startswith("failed") and ds.time.size == 2
     ckpt = checkpoint.latest(out, "sph")
     assert ckpt is not None and ckpt.step == 35 and ckpt.t == pytest.approx(0.07)
     assert main(["resume", str(out)]) == 2

@@ -74,7 +74,7 @@ def test_reflection_at_the_paddle() -> None:
         state = sph.initial_state(nml)
         state.absorb[4] = D  # d_0: the lattice's still-water depth in the window (exact)
         ds = sph.simulate(nml, state, progress=False)
-        assert ds.attrs["status"] == "complete"
+        assert ds.attrs["run_status"] == "completed"
         assert int(ds.removed[-1]) == 0
         amp[ab] = mode1_amplitude(ds, (T1, 2 * T1))
     r = amp["awas"] / amp["none"]

@@ -78,7 +78,7 @@ def test_wall_pressure_without_acoustic_spikes() -> None:
     out = {}
     for dd in ("none", "fourtakas_full"):
         ds = sph.run(case(dd), progress=False)
-        assert ds.attrs["status"] == "complete"
+        assert ds.attrs["run_status"] == "completed"
         out[dd] = noise_and_mean(*probe_pressure(ds))
         print(f"{dd}: noise {out[dd][0]:.3f}, quasi-static p* {out[dd][1]:.3f} "
               f"(experiment {p_exp:.3f})")

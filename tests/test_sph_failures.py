@@ -33,7 +33,7 @@ def test_density_band_stops_with_message(tmp_path) -> None:
     for word in ("density of particle", "step 1", "t = ", "kept"):
         assert word in msg, msg
     ds = xr.open_dataset(tmp_path / "sph.nc")
-    assert ds.attrs["status"].startswith("stopped")
+    assert ds.attrs["run_status"].startswith("failed")
     assert ds.time.size == 1 and float(ds.time[0]) == 0.0  # the last good snapshot
     ds.close()
 

@@ -59,7 +59,7 @@ def test_wave_height(kind: str) -> None:
           "wavemaker.ramp_time": 0.7, "numerics.integrator": "symplectic",
           "output.dt_out": 0.035, "output.gauges_x": [X_GAUGE], **extra}
     ds = sph.run("plane_beach_flap", ov, t_end=WINDOW[1], progress=False)
-    t = ds.time_g.values
+    t = ds.time_gauge.values
     sel = (t >= WINDOW[0]) & (t <= WINDOW[1])
     h = fitted_height(t[sel], ds.eta_gauge[0].values[sel])
     print(f"{kind}: kd = {kd:.3f}, H/S = {hs:.3f}, S = {stroke:.4f} m, H = {h:.4f} m "

@@ -108,10 +108,10 @@ def main() -> None:
             t_start = time.perf_counter()
             ds = sph.run(nml, progress=False)
             wall = time.perf_counter() - t_start
-            if ds.attrs["status"] != "complete":
-                print(f"| {dx} | {setting} | - | run stopped: {ds.attrs['status']} |")
+            if ds.attrs["run_status"] != "completed":
+                print(f"| {dx} | {setting} | - | run stopped: {ds.attrs['run_status']} |")
                 continue
-            hs, means = heights(ds.time_g.values, ds.eta_gauge.values, window)
+            hs, means = heights(ds.time_gauge.values, ds.eta_gauge.values, window)
             x = ds.x_gauge.values - X_FIRST
             kappa = -np.polyfit(x, np.log(hs), 1)[0]
             loss2 = 1.0 - math.exp(-2.0 * kappa * wavelength)

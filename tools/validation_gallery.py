@@ -268,7 +268,7 @@ def sph_wavemaker(out: Path) -> list[Row]:
               "wavemaker.ramp_time": 0.7, "numerics.integrator": "symplectic",
               "output.dt_out": 0.035, "output.gauges_x": [xg]}
         ds = sph.run("plane_beach", ov, t_end=3.5, progress=False)
-        t, e = ds.time_g.values, ds.eta_gauge[0].values
+        t, e = ds.time_gauge.values, ds.eta_gauge[0].values
         sel = (t >= 2.1) & (t <= 3.5)
         w = 2 * np.pi / T
         a = np.stack([np.cos(w * t[sel]), np.sin(w * t[sel]), np.ones(sel.sum())], 1)

@@ -24,6 +24,8 @@ X_MAX = 1.0e7  # m: the largest coordinate (sane bound: 10,000 km)
 T_MAX = 1.0e6  # s: the longest simulated time
 SOLITARY_A0_MAX = 0.6  # a0 / h the solitary-wave set-up accepts (fortran solitary_wave.f90)
 
+# the keys both models share where a user looks for them (docs/namelists.md)
+ALIASES = {("output", "dt_out"): ("output", "dt_snapshot")}
 SCHEMA: Schema = {
     "grid": {
         "nx": Param("int", 156, "number of grid points", "", lo=MIN_POINTS, hi=10_000_000),

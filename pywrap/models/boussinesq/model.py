@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from ... import __version__, cases
+from ... import io as pio
 from ...errors import SolverError, check_fortran
 from ...runtime import checkpoint
 from ...runtime import model as runtime
@@ -353,10 +354,10 @@ def to_dataset(setup: Setup, state: State, rec: Record, case: cases.Case,
         "station_name": ("station", np.array([f"x={xg:g}m" for xg in setup.gauges_x],
                                              dtype=object),
                          {"cf_role": "timeseries_id", "long_name": "gauge name"}),
-        "x_station": ("station", setup.gauges_x, {**x_attrs, "long_name": "x of the gauge"}),
+        "x_gauge": ("station", setup.gauges_x, {**x_attrs, "long_name": "x of the gauge"}),
         "eta_gauge": (("station", "time_gauge"),
                       rec.gauges(setup),
-                      {**eta_attrs, "coordinates": "x_station station_name"}),
+                      {**eta_attrs, "coordinates": "x_gauge station_name"}),
     }
     if nml["shoreline"]["enabled"]:
         shore_x, shore_z = rec.shoreline(setup)
@@ -381,6 +382,7 @@ def to_dataset(setup: Setup, state: State, rec: Record, case: cases.Case,
                       "& Sun (1999) Coastal Eng. 36; Kennedy et al. (2000) J. Waterw. Port "
                       "Coastal Ocean Eng. 126; Fraga Filho et al. (2014) RBRH",
         "pywrap_version": __version__,
+        "format_version": pio.FORMAT_VERSION,
         "date_created": now,
         "history": f"{now} pywrap {__version__}: boussinesq run of case {case.name} "
                    f"({case.folder})",
@@ -477,12 +479,7 @@ class Run:
 
     def dataset(self, state: str, message: str) -> xr.Dataset:
         ds = to_dataset(self.setup, self.state, self.rec, self.case, self.wall_time)
-        if state == "finished":
-            ds.attrs["run_status"] = "completed"
-        elif state == "failed":
-            ds.attrs["run_status"] = f"failed at t = {self.t:g} s: {message}"
-        else:
-            ds.attrs["run_status"] = f"{state}: results up to t = {self.t_output:g} s"
+        ds.attrs["run_status"] = pio.run_status(state, message, self.t, self.t_output)
         return ds
 
     @classmethod
@@ -531,7 +528,7 @@ def load_case(case: str | os.PathLike[str] | cases.Case, overrides: cases.Overri
     ov = cases.parse_overrides(overrides, MODEL)
     if t_end is not None:
         ov.setdefault("time", {})["t_end"] = t_end
-    c, nml = cases.load(case, MODEL, bc.SCHEMA, ov)
+    c, nml = cases.load(case, MODEL, bc.SCHEMA, ov, bc.ALIASES)
     bc.check_consistency(nml, c.folder)
     if nml["bathymetry"]["kind"] == "file":
         # the saved namelist must reproduce the run from wherever it is read

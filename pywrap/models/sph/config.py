@@ -33,6 +33,8 @@ LENGTH = 1.0e4  # m: the largest coordinate of a tank (sane bound, far beyond an
 T_MAX = 1.0e6  # s: the longest simulated time
 PERIOD_MAX = 1.0e3  # s
 
+# the keys both models share where a user looks for them (docs/namelists.md)
+ALIASES = {("time", "t_end"): ("output", "t_end")}
 SPH_SCHEMA: Schema = {
     "domain": {
         "xmin": Param(F, 0.0, "left end of the tank (left wall)", "m", lo=-LENGTH, hi=LENGTH),

@@ -35,7 +35,8 @@ import numpy as np
 import xarray as xr
 
 from ... import __version__, cases
-from ...config import apply_overrides, validate
+from ... import io as pio
+from ...config import apply_overrides, resolve_aliases, validate
 from ...errors import CaseError, SolverError, check_fortran
 from ...limits import check_sph
 from ...runtime import checkpoint
@@ -45,6 +46,7 @@ from ...runtime.progress import ProgressLine
 from ...runtime.runfolder import RunFolder, holding
 from . import probes
 from .config import (
+    ALIASES,
     BOUNDARIES,
     DENSITY_DIFFUSIONS,
     ETA_METHODS,
@@ -97,10 +99,11 @@ def load_case(case: str | Path | cases.Case | Mapping[str, Any],
     """The case and its validated namelist, overrides and t_end applied (CaseError)."""
     if isinstance(case, Mapping):
         c = cases.Case("namelist", Path.cwd())
-        raw = apply_overrides({g: dict(v) for g, v in case.items()},
-                              cases.parse_overrides(overrides, MODEL))
-    else:
-        c, raw = cases.read_case(case, MODEL, overrides)  # duplicates and stray text refused
+        raw = apply_overrides(resolve_aliases(case, ALIASES, MODEL),
+                              resolve_aliases(cases.parse_overrides(overrides, MODEL), ALIASES,
+                                              MODEL, "overrides"))
+    else:  # duplicates and stray text refused
+        c, raw = cases.read_case(case, MODEL, overrides, ALIASES)
     default_viscosity(raw)
     nml = validate(raw, SPH_SCHEMA, MODEL)
     check_case(nml)
@@ -528,14 +531,15 @@ class _Recorder:
             ds = ds.assign_coords(
                 station=("station", np.arange(self.gx.size, dtype=np.int32),
                          {"long_name": "gauge index", "units": "1"}),
-                time_g=("time_g", t, {"units": "s", "standard_name": "time"}),
+                time_gauge=("time_gauge", t, {"units": "s", "standard_name": "time",
+                                              "long_name": "time of the gauge samples"}),
             )
             ds["station_name"] = ("station", np.array([f"g{i + 1}_x{x:.3f}" for i, x in
                                                        enumerate(self.gx)]),
                                   {"cf_role": "timeseries_id", "long_name": "gauge name"})
             ds["x_gauge"] = ("station", self.gx, {"units": "m", "long_name": "gauge x",
                                                   "axis": "X"})
-            ds["eta_gauge"] = (("station", "time_g"), eta[:, self.gi].T, {
+            ds["eta_gauge"] = (("station", "time_gauge"), eta[:, self.gi].T, {
                 "units": "m", "standard_name": "sea_surface_height_above_mean_sea_level",
                 "long_name": "free-surface elevation above still water at the gauge",
                 "coordinates": "x_gauge station_name"})
@@ -549,7 +553,8 @@ class _Recorder:
             "pywrap_version": __version__,
             "date_created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
             "namelist": cases.namelist_text(nml),
-            "status": status,
+            "run_status": status,
+            "format_version": pio.FORMAT_VERSION,
             "still_water_level": nml["geometry"]["still_water_level"],
             "sound_speed": sound_speed(nml),
         }
@@ -620,13 +625,7 @@ class Run:
         return arrays, meta
 
     def dataset(self, state: str, message: str) -> xr.Dataset:
-        if state == "finished":
-            status = "complete"
-        elif state == "failed":
-            status = f"stopped: {message}"
-        else:
-            status = f"{state}: results up to t = {self.t_output:g} s"
-        return self.rec.dataset(status)
+        return self.rec.dataset(pio.run_status(state, message, self.t, self.t_output))
 
     @classmethod
     def restore(cls, ckpt: checkpoint.Checkpoint, t_end: float | None = None) -> Run:
