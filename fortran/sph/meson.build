@@ -1,6 +1,7 @@
 # Numerics of the SPH model, one physical process per file; api.f90 is the
 # only file f2py sees.
 sph_sources = files(
+  'options.f90',
   'types.f90',
   'kernels.f90',
   'eos.f90',

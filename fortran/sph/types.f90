@@ -3,10 +3,10 @@
 ! module state.
 module sph_types
   use pywrap_kinds, only: dp
+  use sph_options
   implicit none
   private
   public :: sph_settings, unpack_settings, NIOPT, NROPT
-  integer, parameter :: NIOPT = 16, NROPT = 35
   public :: KIND_REMOVED, KIND_FLUID, KIND_FIXED, KIND_MOVING
   public :: BC_DYNAMIC, BC_REPULSIVE
   public :: INT_PC, INT_SYMPLECTIC, INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE
@@ -91,62 +91,63 @@ module sph_types
 
 contains
 
-  ! Settings from the option arrays of api.f90 (layout documented there).
+  ! Settings from the option arrays of api.f90 (slots: options.f90, from
+  ! pywrap/models/sph/options.py).
   subroutine unpack_settings(iopt, ropt, s)
     integer, intent(in) :: iopt(NIOPT)
     real(dp), intent(in) :: ropt(NROPT)
     type(sph_settings), intent(out) :: s
-    s%kernel = iopt(1)
-    s%boundary = iopt(2)
-    s%integrator = iopt(3)
-    s%search = iopt(4)
-    s%sps = iopt(5) /= 0
-    s%filter_every = iopt(6)
-    s%verlet_every = iopt(7)
-    s%wm_kind = iopt(8)
-    s%filter_kind = iopt(9)
-    s%h = ropt(1)
-    s%dx = ropt(2)
-    s%rho0 = ropt(3)
-    s%c0 = ropt(4)
-    s%gamma = ropt(5)
-    s%g = ropt(6)
-    s%alpha_visc = ropt(7)
-    s%beta_visc = ropt(8)
-    s%nu = ropt(9)
-    s%nu_wall = ropt(10)
-    s%cs_sps = ropt(11)
-    s%ci_sps = ropt(12)
-    s%eps_xsph = ropt(13)
-    s%cfl = ropt(14)
-    s%dt_fixed = ropt(15)
-    s%xmin = ropt(16)
-    s%xmax = ropt(17)
-    s%zmin = ropt(18)
-    s%zmax = ropt(19)
-    s%h_swl = ropt(20)
-    s%z_swl = ropt(21)
-    s%rho_band = ropt(22)
-    s%wm_stroke = ropt(23)
-    s%wm_omega = ropt(24)
-    s%wm_phase = ropt(25)
-    s%wm_ramp = ropt(26)
-    s%wm_hinge_x = ropt(27)
-    s%wm_hinge_z = ropt(28)
-    s%viscosity = iopt(10)
-    s%tensile = iopt(11) /= 0
-    s%xsph_walls = iopt(12) /= 0
-    s%dbc_every = max(iopt(13), 1)
-    s%dbc_floor = iopt(14) /= 0
-    s%dt_initial = ropt(29)
-    s%wm_paddle_z = ropt(30)
-    s%skin = ropt(31)
-    s%dd_kind = iopt(15)
-    s%wm_absorb = iopt(16) /= 0
-    s%dd_delta = ropt(32)
-    s%wm_absorb_gain = ropt(33)
-    s%wm_absorb_tau = ropt(34)
-    s%wm_absorb_window = ropt(35)
+    s%kernel = iopt(IOPT_KERNEL)
+    s%boundary = iopt(IOPT_BOUNDARY)
+    s%integrator = iopt(IOPT_INTEGRATOR)
+    s%search = iopt(IOPT_SEARCH)
+    s%sps = iopt(IOPT_SPS) /= 0
+    s%filter_every = iopt(IOPT_FILTER_EVERY)
+    s%verlet_every = iopt(IOPT_VERLET_EVERY)
+    s%wm_kind = iopt(IOPT_WM_KIND)
+    s%filter_kind = iopt(IOPT_FILTER_KIND)
+    s%h = ropt(ROPT_H)
+    s%dx = ropt(ROPT_DX)
+    s%rho0 = ropt(ROPT_RHO0)
+    s%c0 = ropt(ROPT_C0)
+    s%gamma = ropt(ROPT_GAMMA)
+    s%g = ropt(ROPT_G)
+    s%alpha_visc = ropt(ROPT_ALPHA_VISC)
+    s%beta_visc = ropt(ROPT_BETA_VISC)
+    s%nu = ropt(ROPT_NU)
+    s%nu_wall = ropt(ROPT_NU_WALL)
+    s%cs_sps = ropt(ROPT_CS_SPS)
+    s%ci_sps = ropt(ROPT_CI_SPS)
+    s%eps_xsph = ropt(ROPT_EPS_XSPH)
+    s%cfl = ropt(ROPT_CFL)
+    s%dt_fixed = ropt(ROPT_DT_FIXED)
+    s%xmin = ropt(ROPT_XMIN)
+    s%xmax = ropt(ROPT_XMAX)
+    s%zmin = ropt(ROPT_ZMIN)
+    s%zmax = ropt(ROPT_ZMAX)
+    s%h_swl = ropt(ROPT_H_SWL)
+    s%z_swl = ropt(ROPT_Z_SWL)
+    s%rho_band = ropt(ROPT_RHO_BAND)
+    s%wm_stroke = ropt(ROPT_WM_STROKE)
+    s%wm_omega = ropt(ROPT_WM_OMEGA)
+    s%wm_phase = ropt(ROPT_WM_PHASE)
+    s%wm_ramp = ropt(ROPT_WM_RAMP)
+    s%wm_hinge_x = ropt(ROPT_WM_HINGE_X)
+    s%wm_hinge_z = ropt(ROPT_WM_HINGE_Z)
+    s%viscosity = iopt(IOPT_VISCOSITY)
+    s%tensile = iopt(IOPT_TENSILE) /= 0
+    s%xsph_walls = iopt(IOPT_XSPH_WALLS) /= 0
+    s%dbc_every = max(iopt(IOPT_DBC_EVERY), 1)
+    s%dbc_floor = iopt(IOPT_DBC_FLOOR) /= 0
+    s%dt_initial = ropt(ROPT_DT_INITIAL)
+    s%wm_paddle_z = ropt(ROPT_WM_PADDLE_Z)
+    s%skin = ropt(ROPT_SKIN)
+    s%dd_kind = iopt(IOPT_DD_KIND)
+    s%wm_absorb = iopt(IOPT_WM_ABSORB) /= 0
+    s%dd_delta = ropt(ROPT_DD_DELTA)
+    s%wm_absorb_gain = ropt(ROPT_WM_ABSORB_GAIN)
+    s%wm_absorb_tau = ropt(ROPT_WM_ABSORB_TAU)
+    s%wm_absorb_window = ropt(ROPT_WM_ABSORB_WINDOW)
     s%b_tait = s%c0**2 * s%rho0 / s%gamma
     ! SPHysics' viscosity options are exclusive: i_visc 1 artificial (alpha), 2 laminar
     ! (nu, Lo & Shao form), 3 laminar + SPS; ours (combined) adds what is given

@@ -44,7 +44,7 @@ from ...runtime import model as runtime
 from ...runtime.model import ProgressArg
 from ...runtime.progress import ProgressLine
 from ...runtime.runfolder import RunFolder, holding
-from . import probes
+from . import options, probes
 from .config import (
     ALIASES,
     BOUNDARIES,
@@ -191,43 +191,48 @@ def wavemaker_transfer(kind: str, period: float, depth: float, hinge_depth: floa
 
 
 def _pack_options(nml: dict[str, dict[str, Any]]) -> tuple[np.ndarray, np.ndarray]:
-    """iopt/ropt arrays in the layout documented at the top of fortran/sph/api.f90."""
+    """iopt/ropt arrays of fortran/sph/api.f90, packed by slot name (pywrap.models.sph.options)."""
     d, geo, ph, nu, wm = (nml[k] for k in ("domain", "geometry", "physics", "numerics",
                                            "wavemaker"))
-    iopt = np.array([
-        KERNELS.index(ph["kernel"]) + 1,
-        BOUNDARIES.index(ph["boundary"]) + 1,
-        INTEGRATORS.index(nu["integrator"]) + 1,
-        SEARCHES.index(nu["search"]) + 1,
-        int(ph["sps"]),
-        nu["filter_every"],
-        nu["verlet_every"],
-        WAVEMAKERS.index(wm["kind"]),
-        FILTERS.index(nu["density_filter"]) + 1,
-        VISCOSITIES.index(ph["viscosity"]) + 1,
-        int(ph["tensile_correction"]),
-        int(ph["xsph_walls"]),
-        nu["dbc_every"],
-        int(ph["dbc_floor"]),
-        DENSITY_DIFFUSIONS.index(ph["density_diffusion"]),
-        int(wm["absorption"] != "none"),
-    ], dtype=np.int32)
+    ints = {
+        "kernel": KERNELS.index(ph["kernel"]) + 1,
+        "boundary": BOUNDARIES.index(ph["boundary"]) + 1,
+        "integrator": INTEGRATORS.index(nu["integrator"]) + 1,
+        "search": SEARCHES.index(nu["search"]) + 1,
+        "sps": int(ph["sps"]),
+        "filter_every": nu["filter_every"],
+        "verlet_every": nu["verlet_every"],
+        "wm_kind": WAVEMAKERS.index(wm["kind"]),
+        "filter_kind": FILTERS.index(nu["density_filter"]) + 1,
+        "viscosity": VISCOSITIES.index(ph["viscosity"]) + 1,
+        "tensile": int(ph["tensile_correction"]),
+        "xsph_walls": int(ph["xsph_walls"]),
+        "dbc_every": nu["dbc_every"],
+        "dbc_floor": int(ph["dbc_floor"]),
+        "dd_kind": DENSITY_DIFFUSIONS.index(ph["density_diffusion"]),
+        "wm_absorb": int(wm["absorption"] != "none"),
+    }
     c0 = ph["coef"] * math.sqrt(ph["g"] * ph["h_swl"])
     margin = 2.0 * d["dx"]
-    ropt = np.array([
-        d["h"], d["dx"], ph["rho0"], c0, ph["gamma"], ph["g"],
-        ph["alpha_visc"], ph["beta_visc"], ph["nu"], ph["nu_wall"], ph["cs_sps"], ph["ci_sps"],
-        ph["eps_xsph"], nu["cfl"], nu["dt_fixed"],
-        d["xmin"] - 4 * margin, d["xmax"] + 4 * margin, d["zmin"] - 4 * margin,
-        d["zmax"] + margin,
-        ph["h_swl"], geo["still_water_level"], nu["rho_band"],
-        wm["stroke"], 2.0 * math.pi / wm["period"], wm["phase"], wm["ramp_time"],
-        wm["x"], geo["bed_z"] - (wm["flap_length"] if wm["kind"] == "piston_flap"
-                                 else wm["hinge_depth"]),
-        nu["dt_initial"], geo["bed_z"] + wm["paddle_swl"], nu["neighbour_skin"],
-        ph["delta"], *_absorption_options(nml),
-    ], dtype=np.float64)
-    return iopt, ropt
+    gain, tau, window = _absorption_options(nml)
+    reals = {
+        "h": d["h"], "dx": d["dx"], "rho0": ph["rho0"], "c0": c0, "gamma": ph["gamma"],
+        "g": ph["g"], "alpha_visc": ph["alpha_visc"], "beta_visc": ph["beta_visc"],
+        "nu": ph["nu"], "nu_wall": ph["nu_wall"], "cs_sps": ph["cs_sps"],
+        "ci_sps": ph["ci_sps"], "eps_xsph": ph["eps_xsph"], "cfl": nu["cfl"],
+        "dt_fixed": nu["dt_fixed"],
+        "xmin": d["xmin"] - 4 * margin, "xmax": d["xmax"] + 4 * margin,
+        "zmin": d["zmin"] - 4 * margin, "zmax": d["zmax"] + margin,
+        "h_swl": ph["h_swl"], "z_swl": geo["still_water_level"], "rho_band": nu["rho_band"],
+        "wm_stroke": wm["stroke"], "wm_omega": 2.0 * math.pi / wm["period"],
+        "wm_phase": wm["phase"], "wm_ramp": wm["ramp_time"], "wm_hinge_x": wm["x"],
+        "wm_hinge_z": geo["bed_z"] - (wm["flap_length"] if wm["kind"] == "piston_flap"
+                                      else wm["hinge_depth"]),
+        "dt_initial": nu["dt_initial"], "wm_paddle_z": geo["bed_z"] + wm["paddle_swl"],
+        "skin": nu["neighbour_skin"], "dd_delta": ph["delta"],
+        "wm_absorb_gain": gain, "wm_absorb_tau": tau, "wm_absorb_window": window,
+    }
+    return options.pack(ints, reals)
 
 
 def _absorption_options(nml: dict[str, dict[str, Any]]) -> tuple[float, float, float]:

@@ -1,0 +1,53 @@
+"""The SPH option slots have one table (pywrap.models.sph.options): the generated Fortran
+module, the Fortran unpacking, api.f90's array sizes and the Python packing agree with it."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from pywrap import sph
+from pywrap.models.sph import config, options
+
+FORTRAN = Path(__file__).resolve().parent.parent / "fortran" / "sph"
+
+
+def test_the_fortran_module_is_the_one_generated_from_the_table() -> None:
+    assert (FORTRAN / "options.f90").read_text() == options.fortran_module(), \
+        "regenerate it: python tools/sph_options.py"
+
+
+def test_unpack_settings_fills_each_component_from_its_named_slot() -> None:
+    text = (FORTRAN / "types.f90").read_text()
+    body = text[text.index("subroutine unpack_settings"):text.index("end subroutine unpack")]
+    assert not re.search(r"\b[ir]opt\(\d+\)", body), "a numbered slot is left"
+    found = re.findall(r"s%(\w+) = .*?\b(IOPT|ROPT)_(\w+)\)", body)
+    for prefix, table in (("IOPT", options.IOPT), ("ROPT", options.ROPT)):
+        used = [(comp, name) for comp, p, name in found if p == prefix]
+        assert sorted(n for _, n in used) == sorted(n.upper() for n in table)  # each once
+        assert all(comp.upper() == name for comp, name in used)
+
+
+def test_api_array_sizes_are_the_table_sizes() -> None:
+    text = (FORTRAN / "api.f90").read_text()
+    sizes = {a: set(re.findall(rf"\b{a}\((\d+)\)", text)) for a in ("iopt", "ropt")}
+    decl = {a: set(re.findall(rf"intent\(in\) :: {a}\((\d+)\)", text)) for a in ("iopt", "ropt")}
+    assert decl["iopt"] == {str(len(options.IOPT))}
+    assert decl["ropt"] == {str(len(options.ROPT))}
+    assert sizes["iopt"] <= {str(len(options.IOPT)), "4", "9"}  # comments name slots 4, 9
+
+
+def test_python_packs_each_setting_into_its_slot() -> None:
+    nml = sph.load_namelist("sphysics_case3")
+    iopt, ropt = sph._pack_options(nml)
+    assert iopt.size == len(options.IOPT) and ropt.size == len(options.ROPT)
+    slot = {n: i for i, n in enumerate(options.IOPT)} | {n: i for i, n in
+                                                          enumerate(options.ROPT)}
+    assert iopt[slot["kernel"]] == config.KERNELS.index(nml["physics"]["kernel"]) + 1
+    assert iopt[slot["wm_kind"]] == config.WAVEMAKERS.index(nml["wavemaker"]["kind"])
+    assert ropt[slot["h"]] == nml["domain"]["h"] and ropt[slot["dx"]] == nml["domain"]["dx"]
+    assert ropt[slot["dd_delta"]] == nml["physics"]["delta"]
+    with pytest.raises(ValueError, match="missing"):
+        options.pack({}, {})
