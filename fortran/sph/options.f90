@@ -1,6 +1,6 @@
 ! Slots of the SPH option arrays iopt and ropt (api.f90), by the sph_settings component
 ! each fills. Generated from pywrap/models/sph/options.py by tools/sph_options.py: edit
-! the table there, then regenerate (tests/test_sph_options.py checks they agree).
+! the table there, then regenerate (tests/test_fortran_options.py checks they agree).
 module sph_options
   implicit none
   private

@@ -167,22 +167,38 @@ def initial_state(setup: Setup) -> State:
     )
 
 
-def advance(setup: Setup, state: State, t_stop: float) -> None:
-    """Step state to t_stop with the Fortran stepper; SolverError when it fails."""
+def advance_arguments(setup: Setup, state: State, t_stop: float) -> dict[str, Any]:
+    """The arguments of the Fortran stepper (fortran/boussinesq/api.f90, advance) by the
+    names of its dummy arguments, so that none is given in the wrong place (f2py refuses an
+    unknown name; tests/test_fortran_options.py checks them against api.f90)."""
     nml = setup.nml
     p, br, sh = nml["physics"], nml["breaking"], nml["shoreline"]
     bnd, tm = nml["boundaries"], nml["time"]
-    ierr, errmsg = fortran_api().advance(
-        setup.dx, setup.depth, state.eta, state.u, state.ehist, state.fhist,
-        state.nhist, state.brk, state.t0brk, state.nu, state.wet, state.t, state.nstep,
-        t_stop, setup.dt, p["g"], p["beta"], int(p["nonlinear"]),
-        int(bnd["left"] == "wall"), int(bnd["right"] == "wall"),
-        setup.src_shape, setup.src_omega, setup.src_ramp, setup.damping, p["cf"],
-        int(br["enabled"]), br["delta_b"], br["eta_t_initial"], br["eta_t_final"],
-        br["t_star"], int(sh["enabled"]), sh["h_dry"], setup.info["h_dispersion"],
-        sh["swash_viscosity"], sh["froude_cap"],
-        nml["filter"]["every"], tm["tol"], tm["max_iter"], state.iter_total, state.iter_max,
-    )
+    return {
+        # the state, advanced in place
+        "eta": state.eta, "u": state.u, "ehist": state.ehist, "fhist": state.fhist,
+        "nhist": state.nhist, "brk": state.brk, "t0brk": state.t0brk, "nu": state.nu,
+        "wet": state.wet, "t": state.t, "nstep": state.nstep,
+        "iter_total": state.iter_total, "iter_max": state.iter_max,
+        # grid, forcing and the stop
+        "dx": setup.dx, "h": setup.depth, "t_stop": t_stop, "dt": setup.dt,
+        "src_shape": setup.src_shape, "src_omega": setup.src_omega,
+        "src_ramp": setup.src_ramp, "damping": setup.damping,
+        # the settings
+        "g": p["g"], "beta": p["beta"], "nonlinear": int(p["nonlinear"]),
+        "bc_left": int(bnd["left"] == "wall"), "bc_right": int(bnd["right"] == "wall"),
+        "cf": p["cf"], "breaking": int(br["enabled"]), "delta_b": br["delta_b"],
+        "eta_t_i": br["eta_t_initial"], "eta_t_f": br["eta_t_final"], "tstar": br["t_star"],
+        "wetdry": int(sh["enabled"]), "h_dry": sh["h_dry"],
+        "h_disp": setup.info["h_dispersion"], "swash_visc": sh["swash_viscosity"],
+        "froude_cap": sh["froude_cap"], "filter_every": nml["filter"]["every"],
+        "tol": tm["tol"], "max_iter": tm["max_iter"],
+    }
+
+
+def advance(setup: Setup, state: State, t_stop: float) -> None:
+    """Step state to t_stop with the Fortran stepper; SolverError when it fails."""
+    ierr, errmsg = fortran_api().advance(**advance_arguments(setup, state, t_stop))
     check_fortran(ierr, errmsg, MODEL)
 
 

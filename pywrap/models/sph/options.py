@@ -4,7 +4,7 @@ fortran/sph/api.f90, by the name of the ``sph_settings`` component each one fill
 
 This is the one table: fortran/sph/options.f90 (named constants ``IOPT_<NAME>``,
 ``ROPT_<NAME>``, ``NIOPT``, ``NROPT``) is generated from it by ``python tools/sph_options.py``,
-pywrap.sph packs the arrays by these names, and tests/test_sph_options.py checks that the
+pywrap.sph packs the arrays by these names, and tests/test_fortran_options.py checks that the
 Fortran module, the unpacking and api.f90's array sizes agree with it.
 """
 
@@ -43,7 +43,7 @@ def fortran_module() -> str:
     lines = [
         "! Slots of the SPH option arrays iopt and ropt (api.f90), by the sph_settings component",
         "! each fills. Generated from pywrap/models/sph/options.py by tools/sph_options.py: edit",
-        "! the table there, then regenerate (tests/test_sph_options.py checks they agree).",
+        "! the table there, then regenerate (tests/test_fortran_options.py checks they agree).",
         "module sph_options",
         "  implicit none",
         "  private",

@@ -1,5 +1,7 @@
-"""The SPH option slots have one table (pywrap.models.sph.options): the generated Fortran
-module, the Fortran unpacking, api.f90's array sizes and the Python packing agree with it."""
+"""No magic slots across the Fortran API: the SPH option slots have one table
+(pywrap.models.sph.options) that the generated Fortran module, the Fortran unpacking,
+api.f90's array sizes and the Python packing agree with; the Boussinesq stepper is called
+with its arguments by name, the names of api.f90's dummy arguments."""
 
 from __future__ import annotations
 
@@ -8,10 +10,11 @@ from pathlib import Path
 
 import pytest
 
-from pywrap import sph
+from pywrap import boussinesq, sph
 from pywrap.models.sph import config, options
 
 FORTRAN = Path(__file__).resolve().parent.parent / "fortran" / "sph"
+BOUS_API = FORTRAN.parent / "boussinesq" / "api.f90"
 
 
 def test_the_fortran_module_is_the_one_generated_from_the_table() -> None:
@@ -51,3 +54,16 @@ def test_python_packs_each_setting_into_its_slot() -> None:
     assert ropt[slot["dd_delta"]] == nml["physics"]["delta"]
     with pytest.raises(ValueError, match="missing"):
         options.pack({}, {})
+
+
+def test_boussinesq_stepper_arguments_are_its_dummy_arguments_by_name() -> None:
+    text = BOUS_API.read_text()
+    head = re.search(r"subroutine advance\((.*?)\)\s*\n", text, re.S)
+    assert head is not None
+    dummies = [a.strip() for a in head[1].replace("&", "").split(",")]
+    c, nml = boussinesq.load_case("plane_beach", t_end=0.1)
+    setup = boussinesq.prepare(nml, c.folder)
+    args = boussinesq.advance_arguments(setup, boussinesq.initial_state(setup), 0.1)
+    # n is the arrays' size (f2py infers it), ierr and errmsg are returned
+    assert sorted(args) == sorted(set(dummies) - {"n", "ierr", "errmsg"})
+    assert set(args) <= set(boussinesq.fortran_api().advance.__doc__.replace(",", " ").split())
