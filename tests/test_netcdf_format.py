@@ -11,21 +11,22 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import coarse_sph_args
 
 from pywrap import boussinesq, io, sph
 from pywrap.__main__ import main
 from pywrap.errors import CaseError
 
 GAUGES = ["--set", "sph.output.gauges_x=0.5,1.5", "--set", "boussinesq.output.gauges_x=0.5,1.5"]
+# coarser than conftest's COARSE_SPH (only the names and the readers are tested here)
+SPH_03 = ["--set", "sph.domain.dx=0.03", "--set", "sph.domain.h=0.039"]
 
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory) -> Path:
-    """run-both on plane_beach for one wave period and a bit (coarse SPH), checkpointed."""
+    """run-both on plane_beach for one wave period and a bit (SPH at dx = 0.03 m),
+    checkpointed."""
     out = tmp_path_factory.mktemp("format") / "run"
-    assert main(["run-both", "--t-end", "1.5", "--out", str(out), *coarse_sph_args(),
-                 *GAUGES]) == 0
+    assert main(["run-both", "--t-end", "1.5", "--out", str(out), *SPH_03, *GAUGES]) == 0
     return out
 
 
