@@ -70,3 +70,15 @@ def test_every_registered_model_has_a_run_command_and_implements_the_interface()
         mod = entry.require()
         assert mod.MODEL_SPEC.name == entry.name
         assert callable(mod.run) and callable(mod.resume)
+
+
+def test_the_old_module_names_are_the_moved_modules() -> None:
+    """pywrap.sph / pywrap.boussinesq (the user-facing names) and the modules' names before
+    the layout of pywrap.models, pywrap.runtime and pywrap.analysis import the moved module
+    itself (monkeypatching one patches the other)."""
+    import importlib
+
+    for old, new in pywrap.MOVED.items():
+        assert importlib.import_module(f"pywrap.{old}") is importlib.import_module(
+            f"pywrap.{new}"), old
+    assert sph.run.__module__ == "pywrap.models.sph.model"
