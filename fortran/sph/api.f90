@@ -1,7 +1,7 @@
 ! What f2py sees of the SPH model: plain arrays and scalars in, an error code and message
 ! out. No I/O, no stop, no state kept between calls: the particle arrays are Python's.
 !
-! Options travel as two arrays, their slots named in options.f90 (from pywrap/models/sph/options.py):
+! Options travel as two arrays, slots named in options.f90 (table: pywrap/models/sph/options.py):
 !   iopt: 1 kernel, 2 boundary, 3 integrator, 4 search, 5 sps (0/1), 6 filter_every,
 !         7 verlet_every, 8 wavemaker kind, 9 density filter (1 Shepard, 2 MLS, 3 Shepard and
 !         4 MLS of the hydrostatic departure), 10 viscosity (1 artificial, 2 laminar,
