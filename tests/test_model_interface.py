@@ -82,3 +82,21 @@ def test_the_old_module_names_are_the_moved_modules() -> None:
         assert importlib.import_module(f"pywrap.{old}") is importlib.import_module(
             f"pywrap.{new}"), old
     assert sph.run.__module__ == "pywrap.models.sph.model"
+
+
+def test_run_commands_give_the_model_the_variant_namelist(tmp_path: Path) -> None:
+    """run-<model> CASE@VARIANT runs <model>.<variant>.nml (the command line hands the
+    model the case, whose namelist_path picks the variant)."""
+    import shutil
+
+    from pywrap import io
+    from pywrap.__main__ import main
+
+    folder = tmp_path / "tank"
+    shutil.copytree(Path(pywrap.__file__).parent.parent / "cases" / "still_tank", folder)
+    text = (folder / "sph.nml").read_text()
+    (folder / "sph.short.nml").write_text(text.replace("dt_out = 0.1", "dt_out = 0.05"))
+    out = tmp_path / "out"
+    assert main(["run-sph", f"{folder}@short", "--t-end", "0.1", "--out", str(out),
+                 "--checkpoint-every", "0"]) == 0
+    assert io.read_netcdf(out / "sph.nc").time.size == 3  # 0, 0.05, 0.1: the variant's
