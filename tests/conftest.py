@@ -1,11 +1,13 @@
-"""Helpers shared by the tests: the reference-data reader, the coarse SPH set-up and the
-dam-break surge front. The `slow` marker is registered in pyproject.toml."""
+"""Helpers shared by the tests: the reference-data reader, the coarse SPH set-up, the
+dam-break surge front and one gauged run-both folder. The `slow` marker is registered in
+pyproject.toml."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 DATA = Path(__file__).resolve().parent / "data"
 
@@ -40,3 +42,18 @@ def surge_front(ds, dx: float) -> np.ndarray:
     (the edge of the water a particle carries), as measured from the left wall."""
     x = ds.x.where(ds.kind == 0)
     return x.max("particle").values + 0.5 * dx
+
+
+@pytest.fixture(scope="session")
+def gauged_run_both(tmp_path_factory) -> Path:
+    """run-both on plane_beach for 1.5 s (one wave period and a bit; SPH at COARSE_SPH)
+    with SPH gauges and a probe and Boussinesq gauges, checkpointed. Shared: read it, or
+    copy it before changing anything."""
+    from pywrap.__main__ import main
+
+    out = tmp_path_factory.mktemp("gauged") / "run"
+    args = ["run-both", "--t-end", "1.5", "--out", str(out), *coarse_sph_args(),
+            "--set", "sph.output.gauges_x=0.5,1.5", "--set", "sph.output.probes=0.5,0.1",
+            "--set", "boussinesq.output.gauges_x=0.5,1.5"]
+    assert main(args) == 0
+    return out

@@ -17,7 +17,6 @@ import f90nml
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import coarse_sph_args
 
 from pywrap import cf, io
 from pywrap.__main__ import main
@@ -26,14 +25,9 @@ FILES = ("sph.nc", "boussinesq.nc", "comparison.nc")
 
 
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("cf") / "run"
-    args = ["run-both", "--t-end", "1.5", "--out", str(out), "--checkpoint-every", "0",
-            *coarse_sph_args(),
-            "--set", "sph.output.gauges_x=0.5,1.5", "--set", "sph.output.probes=0.5,0.1",
-            "--set", "boussinesq.output.gauges_x=0.5,1.5"]
-    assert main(args) == 0
-    return out
+def run_dir(gauged_run_both: Path) -> Path:
+    """run-both with SPH gauges and probes and Boussinesq gauges (conftest)."""
+    return gauged_run_both
 
 
 def _checker() -> str:

@@ -16,18 +16,12 @@ from pywrap import boussinesq, io, sph
 from pywrap.__main__ import main
 from pywrap.errors import CaseError
 
-GAUGES = ["--set", "sph.output.gauges_x=0.5,1.5", "--set", "boussinesq.output.gauges_x=0.5,1.5"]
-# coarser than conftest's COARSE_SPH (only the names and the readers are tested here)
-SPH_03 = ["--set", "sph.domain.dx=0.03", "--set", "sph.domain.h=0.039"]
-
 
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory) -> Path:
-    """run-both on plane_beach for one wave period and a bit (SPH at dx = 0.03 m),
-    checkpointed."""
-    out = tmp_path_factory.mktemp("format") / "run"
-    assert main(["run-both", "--t-end", "1.5", "--out", str(out), *SPH_03, *GAUGES]) == 0
-    return out
+def run_dir(gauged_run_both: Path) -> Path:
+    """run-both on plane_beach for 1.5 s with gauges in both models, checkpointed
+    (conftest); copied before it is changed."""
+    return gauged_run_both
 
 
 def as_format_1(ds, model: str):
