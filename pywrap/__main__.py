@@ -712,6 +712,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--t-start", type=float, default=None, metavar="S")
     p.add_argument("--t-end", type=float, default=None, metavar="S")
     p.set_defaults(func=cmd_animate)
+    from .sweep.cli import add_commands  # sweep, plot-sweep
+    add_commands(sub)
     return parser
 
 
