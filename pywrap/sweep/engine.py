@@ -90,6 +90,10 @@ def run_member(design: Design, member: Member, out: str, threads: int, retry_fai
     run_dir = mb.folder(out, member)
     t0 = time.time()
     result = {"id": member.id, "host": socket.gethostname(), "action": "skip"}
+    with contextlib.suppress(ImportError, ValueError):  # ValueError: not on a worker
+        from distributed import get_worker
+
+        result["worker"] = get_worker().address
     while (state := mb.folder_state(run_dir)) == "running":  # e.g. the member process of
         if _stop_asked(sweep_dir, token):                  # a lost worker still stopping
             return {**result, "state": "interrupted", "message": "stopped before it started",

@@ -173,7 +173,10 @@ def gather(design: Design, out: str | os.PathLike[str],
     ds = _label(ds, design, members, states)
     if not design.zip:
         names = [coord_name(k) for k in design.keys]
-        ds = ds.set_index(member=names).unstack("member")
+        if len(names) == 1:
+            ds = ds.swap_dims(member=names[0])
+        else:
+            ds = ds.set_index(member=names).unstack("member")
     return ds
 
 

@@ -1,0 +1,204 @@
+"""Sweeps (pywrap.sweep, python -m pywrap sweep): the design, validation before anything
+runs, the results reader, and sweeps of tiny Boussinesq members on a LocalCluster.
+
+Members are plane_beach (Boussinesq) runs of 1-3 s simulated time (about a second each
+on a quiet machine). The reference of a member is the same run made alone by
+run-boussinesq: a sweep only launches runs, so the two must agree bit for bit.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from pywrap import sweep
+from pywrap.__main__ import main
+from pywrap.errors import CaseError
+from pywrap.sweep import design, members, results
+
+PY = [sys.executable, "-m", "pywrap"]
+
+
+# --------------------------------------------------------------------- design (no runs)
+
+
+def test_vary_lists_and_ranges() -> None:
+    v = design.parse_vary("wavemaker.height=0.01:0.03:3", "boussinesq")
+    assert v.values == ("0.01", "0.02", "0.03")  # printed to 12 digits, as a user means
+    assert design.parse_vary("time.dt = 0.001, 0.002", "boussinesq").values == ("0.001",
+                                                                                 "0.002")
+    with pytest.raises(CaseError, match=r"allowed range \[2, 10000\]"):
+        design.parse_vary("wavemaker.height=0.01:0.03:0", "boussinesq")
+    with pytest.raises(CaseError, match="needs the model in the key"):
+        design.parse_vary("wavemaker.height=0.01,0.02", "both")
+    with pytest.raises(CaseError, match="given twice"):
+        design.parse_vary("wavemaker.height=0.01,0.01", "boussinesq")
+
+
+def test_product_zip_and_member_ids() -> None:
+    vary = [design.parse_vary("wavemaker.height=0.01,0.02", "boussinesq"),
+            design.parse_vary("wavemaker.period=1.2,1.4", "boussinesq")]
+    d = design.Design("plane_beach", "boussinesq", vary)
+    ids = [m.id for m in d.members()]
+    assert ids == ["000_height=0.01_period=1.2", "001_height=0.01_period=1.4",
+                   "002_height=0.02_period=1.2", "003_height=0.02_period=1.4"]
+    z = design.Design("plane_beach", "boussinesq", vary, zip=True)
+    assert [m.values for m in z.members()] == [
+        {"wavemaker.height": "0.01", "wavemaker.period": "1.2"},
+        {"wavemaker.height": "0.02", "wavemaker.period": "1.4"}]
+    short = design.parse_vary("wavemaker.period=1.2,1.3,1.4", "boussinesq")
+    with pytest.raises(CaseError, match="--zip pairs the values"):
+        design.Design("plane_beach", "boussinesq", [vary[0], short], zip=True)
+
+
+def test_every_member_validated_before_anything_is_written(tmp_path: Path,
+                                                           capsys: pytest.CaptureFixture
+                                                           ) -> None:
+    out = tmp_path / "sweep"
+    status = main(["sweep", "plane_beach", "--vary", "time.dt=0.001,0.03", "--t-end", "1",
+                   "--out", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert status == 2
+    # one line naming the member, its key and the allowed range (0.5 dx / sqrt(g h))
+    assert len(err.splitlines()) == 1
+    assert err.startswith("error: member 001 (time.dt=0.03): boussinesq time.dt = 0.03 s")
+    assert "allowed range (0, 0.0188135] s" in err
+    assert not out.exists()
+
+
+def test_a_folder_of_another_design_is_refused(tmp_path: Path,
+                                               capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "sweep"
+    d = sweep.plan("plane_beach", {"wavemaker.height": [0.01, 0.02]}, t_end=1.0)
+    design.record(out, d)
+    before = (out / design.NAME).read_text()
+    status = main(["sweep", "plane_beach", "--vary", "wavemaker.height=0.01,0.03",
+                   "--t-end", "1", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert "holds another sweep" in err and "0.01,0.02 there, 0.01,0.03 here" in err
+    assert (out / design.NAME).read_text() == before
+    assert sorted(p.name for p in out.iterdir()) == [design.NAME]
+
+
+def test_workers_times_threads_at_most_the_cores(capsys: pytest.CaptureFixture) -> None:
+    import os
+
+    cores = os.cpu_count() or 1
+    status = main(["sweep", "plane_beach", "--vary", "wavemaker.height=0.01,0.02",
+                   "--workers", str(cores), "--threads-per-run", "2", "--out", "/nonexistent/x"])
+    assert status == 2
+    assert "at most the" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ reading the results
+
+
+def _write(ds: xr.Dataset, path: Path) -> Path:
+    ds.to_netcdf(path, engine="netcdf4")
+    return path
+
+
+def test_results_reader_takes_todays_and_the_unified_names(tmp_path: Path) -> None:
+    eta = np.arange(6.0).reshape(2, 3)
+    g = np.arange(8.0).reshape(2, 4)
+    sph = xr.Dataset({"eta_gauge": (("station", "time_g"), g), "x_gauge": ("station", [1., 2.])},
+                     coords={"time_g": np.arange(4.0)}, attrs={"status": "complete"})
+    bous = xr.Dataset({"eta_gauge": (("station", "time_gauge"), g),
+                       "x_station": ("station", [1., 2.]), "eta": (("time", "x"), eta)},
+                      coords={"time_gauge": np.arange(4.0)}, attrs={"run_status": "completed"})
+    unified = xr.Dataset({"eta_gauge": (("station", "time_gauge"), g),
+                          "x_gauge": ("station", [1., 2.])},
+                         coords={"time_gauge": np.arange(4.0)},
+                         attrs={"run_status": "completed", "format_version": 2})
+    for name, ds in (("sph", sph), ("bous", bous), ("unified", unified)):
+        r = results.read_results(_write(ds, tmp_path / f"{name}.nc"))
+        assert r["eta_gauge"].dims == ("station", "time_gauge"), name
+        np.testing.assert_array_equal(r["x_gauge"].values, [1.0, 2.0])
+        np.testing.assert_array_equal(r["eta_gauge"].values, g)
+        assert r.attrs["run_status"] == "completed", name
+    failed = bous.assign_attrs(run_status="failed at t = 1 s: blow-up")
+    assert results.read_results(_write(failed, tmp_path / "f.nc")).attrs["run_status"] \
+        .startswith("failed")
+
+
+def test_wave_height_of_a_member_from_a_sine(tmp_path: Path) -> None:
+    """H of eta = a sin(2 pi t / T) is 2a (to the sampling: 100 samples a period)."""
+    T, a = 1.4, 0.01
+    t = np.arange(0, 5 * T + 1e-9, T / 100)
+    eta = a * np.sin(2 * np.pi * t / T)[:, None] * np.array([1.0, 0.5])
+    ds = xr.Dataset({"eta": (("time", "x"), eta),
+                     "eta_gauge": (("station", "time_gauge"), eta.T),
+                     "x_gauge": ("station", [0.0, 1.0]),
+                     "shoreline_elevation": ("time_gauge", 0.5 * eta[:, 0])},
+                    coords={"time": t, "x": [0.0, 1.0], "time_gauge": t},
+                    attrs={"namelist": f"&wavemaker\n period = {T}\n/\n"})
+    m = results.model_metrics(ds)
+    np.testing.assert_allclose(m["wave_height"].values, [2 * a, a], rtol=1e-3)
+    np.testing.assert_allclose(m["gauge_height"].values, [2 * a, a], rtol=1e-3)
+    np.testing.assert_allclose(float(m["runup"]), 0.5 * a, rtol=1e-3)
+    np.testing.assert_allclose(m["mean_water_level"].values, 0.0, atol=1e-4 * a)
+    assert m.attrs["periods_averaged"] == 5
+
+
+# --------------------------------------------------------------------------- real runs
+
+
+def test_failing_member_reported_while_the_others_finish(tmp_path: Path) -> None:
+    """A corrector that cannot reach tol = 1e-12 in 2 iterations fails (SolverError at
+    t = 0.061 s); the member beside it finishes and the sweep says which failed."""
+    out = tmp_path / "sweep"
+    args = [*PY, "sweep", "plane_beach", "--vary", "time.tol=1e-5,1e-12", "--set",
+            "time.max_iter=2", "--t-end", "1.5", "--workers", "2", "--out", str(out)]
+    p = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 1, p.stderr
+    assert "1 of 2 members finished, 1 failed" in p.stdout
+    assert "failed: member 001 (time.tol=1e-12) [001_tol=1e-12]: boussinesq: corrector did " \
+           "not converge" in p.stdout
+    ds = xr.open_dataset(out / results.NAME)
+    assert list(ds["member_state"].values) == ["finished", "failed"]
+    assert np.isfinite(ds["gauge_height"].sel(time_tol=1e-5)).all()
+    assert np.isnan(ds["gauge_height"].sel(time_tol=1e-12)).all()
+    # rerun: the finished member is skipped, the failed one only rerun when asked
+    p = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert "2 of 2 members already done (1 failed; --retry-failed reruns them)" in p.stdout
+    p = subprocess.run([*args, "--retry-failed"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 1
+    log = (out / "members" / "001_tol=1e-12" / "sweep-member.log").read_text()
+    assert "(run)" in log and "(rerun)" in log and "--overwrite" in log
+    assert "(rerun)" not in (out / "members" / "000_tol=1e-5" / "sweep-member.log").read_text()
+
+
+@pytest.mark.slow
+def test_four_members_equal_four_single_runs_bit_for_bit(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    ds = sweep.run("plane_beach", {"wavemaker.height": [0.01, 0.02],
+                                   "wavemaker.period": [1.2, 1.4]},
+                   out, t_end=2.0, workers=2, say=lambda s: None, progress=False)
+    assert ds["member_state"].values.ravel().tolist() == ["finished"] * 4
+    recorded = json.loads((out / design.NAME).read_text())
+    assert [m["id"] for m in recorded["members"]] == [
+        "000_height=0.01_period=1.2", "001_height=0.01_period=1.4",
+        "002_height=0.02_period=1.2", "003_height=0.02_period=1.4"]
+    d = design.Design.from_json(recorded)
+    for m in d.members():
+        single = tmp_path / f"single-{m.index}"
+        args = [*PY, "run-boussinesq", "plane_beach", "--out", str(single), "--t-end", "2"]
+        for o in m.overrides:
+            args += ["--set", o]
+        subprocess.run(args, check=True, capture_output=True, timeout=120)
+        a = xr.open_dataset(single / "boussinesq.nc")
+        b = xr.open_dataset(members.folder(out, m) / "boussinesq.nc")
+        assert set(a.variables) == set(b.variables)
+        for v in a.variables:
+            np.testing.assert_array_equal(a[v].values, b[v].values, err_msg=f"{m.id} {v}")
+        # and sweep.nc holds that member's gauges
+        sel = {results.coord_name(k): float(v) for k, v in m.values.items()}
+        np.testing.assert_array_equal(ds["eta_gauge"].sel(sel).transpose(
+            "station", "time_gauge").values, a["eta_gauge"].values)
