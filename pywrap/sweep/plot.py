@@ -26,6 +26,15 @@ def _read(out: Path) -> xr.Dataset:
         raise CaseError(f"{path} is not a readable netCDF file: {exc}") from None
 
 
+def _label(ds: xr.Dataset, da: xr.DataArray, dim: str, i: int) -> str:
+    """A line's label: a gauge by its x, another coordinate by its value, else the index."""
+    if dim == "station" and "x_gauge" in ds:
+        return f"gauge x = {float(ds['x_gauge'].values[i]):g} m"
+    if dim in da.coords:
+        return f"{dim} = {da[dim].values[i]}"
+    return f"{dim} = {i}"
+
+
 def plot_sweep(out_dir: str | os.PathLike[str], metric: str,
                figure: str | os.PathLike[str] | None = None) -> Path:
     """Draw metric against the first swept key: one line per value of the other swept keys
@@ -69,7 +78,7 @@ def plot_sweep(out_dir: str | os.PathLike[str], metric: str,
         combos = list(itertools.product(*(range(da.sizes[d]) for d in others)))
         for combo in combos[:MAX_LINES]:
             sel = da.isel(dict(zip(others, combo, strict=True)))
-            name = ", ".join(f"{d}={da[d].values[i]}" if d in da.coords else f"{d}={i}"
+            name = ", ".join(_label(ds, da, d, i)
                              for d, i in zip(others, combo, strict=True)) or metric
             order = np.argsort(x) if x.dtype.kind in "fiu" else np.arange(x.size)
             ax.plot(x[order], sel.values[order], "o-", label=name)

@@ -156,9 +156,14 @@ def gather(design: Design, out: str | os.PathLike[str],
     """sweep.nc's dataset from the members' folders (states: each member's last result)."""
     members = design.members()
     parts: dict[str, xr.Dataset] = {}
+    states = {k: dict(v) for k, v in states.items()}
     for m in members:
         if states.get(m.id, {}).get("state") == "finished":
-            parts[m.id] = member_metrics(design, folder(out, m))
+            try:
+                parts[m.id] = member_metrics(design, folder(out, m))
+            except (OSError, ValueError, KeyError, RuntimeError) as exc:  # damaged results
+                text = " ".join(f"{type(exc).__name__} {exc}".split())[:200]
+                states[m.id].update(state="failed", message=f"results unreadable: {text}")
     template = next(iter(parts.values()), None)
     rows = []
     for m in members:
