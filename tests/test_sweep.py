@@ -150,29 +150,42 @@ def test_wave_height_of_a_member_from_a_sine(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- real runs
 
 
-def test_failing_member_reported_while_the_others_finish(tmp_path: Path) -> None:
+FAILING = ["plane_beach", "--vary", "time.tol=1e-5,1e-12", "--set", "time.max_iter=2",
+           "--t-end", "1.5", "--workers", "2"]
+
+
+def test_failing_member_reported_while_the_others_finish(tmp_path: Path,
+                                                         capsys: pytest.CaptureFixture
+                                                         ) -> None:
     """A corrector that cannot reach tol = 1e-12 in 2 iterations fails (SolverError at
     t = 0.061 s); the member beside it finishes and the sweep says which failed."""
     out = tmp_path / "sweep"
-    args = [*PY, "sweep", "plane_beach", "--vary", "time.tol=1e-5,1e-12", "--set",
-            "time.max_iter=2", "--t-end", "1.5", "--workers", "2", "--out", str(out)]
-    p = subprocess.run(args, capture_output=True, text=True, timeout=300)
-    assert p.returncode == 1, p.stderr
-    assert "1 of 2 members finished, 1 failed" in p.stdout
+    assert main(["sweep", *FAILING, "--out", str(out)]) == 1
+    text = capsys.readouterr().out
+    assert "1 of 2 members finished, 1 failed" in text
     assert "failed: member 001 (time.tol=1e-12) [001_tol=1e-12]: boussinesq: corrector did " \
-           "not converge" in p.stdout
+           "not converge" in text
     ds = xr.open_dataset(out / results.NAME)
     assert list(ds["member_state"].values) == ["finished", "failed"]
     assert np.isfinite(ds["gauge_height"].sel(time_tol=1e-5)).all()
     assert np.isnan(ds["gauge_height"].sel(time_tol=1e-12)).all()
+
+
+@pytest.mark.slow
+def test_failed_member_rerun_only_with_retry_failed(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    args = [*PY, "sweep", *FAILING, "--out", str(out)]
+    assert subprocess.run(args, capture_output=True, timeout=300).returncode == 1
     # rerun: the finished member is skipped, the failed one only rerun when asked
     p = subprocess.run(args, capture_output=True, text=True, timeout=300)
     assert "2 of 2 members already done (1 failed; --retry-failed reruns them)" in p.stdout
+    assert "(rerun)" not in (out / "members" / "001_tol=1e-12" / "sweep-member.log").read_text()
     p = subprocess.run([*args, "--retry-failed"], capture_output=True, text=True, timeout=300)
     assert p.returncode == 1
     log = (out / "members" / "001_tol=1e-12" / "sweep-member.log").read_text()
     assert "(run)" in log and "(rerun)" in log and "--overwrite" in log
     assert "(rerun)" not in (out / "members" / "000_tol=1e-5" / "sweep-member.log").read_text()
+    assert (out / "members" / "001_tol=1e-12" / "replaced").is_dir()  # the failed run kept
 
 
 @pytest.mark.slow
@@ -202,3 +215,19 @@ def test_four_members_equal_four_single_runs_bit_for_bit(tmp_path: Path) -> None
         sel = {results.coord_name(k): float(v) for k, v in m.values.items()}
         np.testing.assert_array_equal(ds["eta_gauge"].sel(sel).transpose(
             "station", "time_gauge").values, a["eta_gauge"].values)
+
+
+def test_both_models_members_give_their_comparison_metrics(tmp_path: Path) -> None:
+    """--model both gathers comparison.nc's metrics without a time axis, labels kept."""
+    from pywrap import io as pio
+
+    cmp = xr.Dataset({"runup": ("model", [0.03, 0.02]),
+                      "eta_rmse": ("region", [1e-3, 2e-3, 3e-3]),
+                      "eta": (("model", "time_compare", "x"), np.zeros((2, 3, 4)))},
+                     coords={"model": ["boussinesq", "sph"], "region": ["flat", "slope", "surf"],
+                             "time_compare": [28.0, 28.7, 29.4], "x": np.arange(4.0)})
+    path = pio.write_netcdf(cmp, tmp_path / "comparison.nc", single_snapshots=False)
+    m = results.comparison_metrics(results.read_results(path))
+    assert set(m.data_vars) == {"runup", "eta_rmse"}
+    assert list(m["model"].values) == ["boussinesq", "sph"]
+    assert float(m["runup"].sel(model="sph")) == 0.02

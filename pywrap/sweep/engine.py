@@ -42,7 +42,8 @@ from .progress import SweepProgress
 LOG_NAME = "sweep-member.log"
 STOP_NAME = ".sweep-stop"
 LOCK_NAME = ".sweep.lock"
-POLL = 0.25  # s between looks at a member process and at the futures
+POLL = 0.25  # s between a task's looks at its member process and at the stop file
+CLIENT_POLL = 0.5  # s between the client's looks at the futures (and the progress line)
 STOP_WAIT = 120.0  # s the client waits for stopped members to write their checkpoints
 
 # Started in place of the member's command: asks the kernel for SIGTERM when the parent
@@ -267,10 +268,10 @@ def execute(design: Design, out: str | os.PathLike[str], client: Any, threads_pe
                         progress.count(r["state"], fresh=True)
                         progress.clear()
                         say(_line(by_id[m.id], r))
-                running = sum(mb.folder_state(mb.folder(out, m)) == "running"
-                              for m in pending.values())
-                progress.draw(running)
-                time.sleep(POLL)
+                if progress.enabled:  # the members' status files say which run now
+                    progress.draw(sum(mb.folder_state(mb.folder(out, m)) == "running"
+                                      for m in pending.values()))
+                time.sleep(CLIENT_POLL)
         except KeyboardInterrupt:
             stopped = True
             progress.clear()

@@ -32,10 +32,13 @@ def read_results(path: str | os.PathLike[str]) -> xr.Dataset:
     ``time_gauge``, ``x_gauge`` and the global attribute ``run_status`` ('completed' when
     the run finished). Also reads the names before it: SPH ``time_g``, ``x_gauge`` and
     ``status = 'complete'``; Boussinesq ``time_gauge``, ``x_station`` and ``run_status``.
-    The one function through which the sweep reads a member's netCDF."""
+    The one function through which the sweep reads a member's netCDF (pywrap.cf.decode
+    undoes what pywrap.io.write_netcdf encodes)."""
+    from .. import cf
+
     with xr.open_dataset(path, engine="netcdf4", decode_times=False,
                          decode_timedelta=False) as ds:
-        ds = ds.load()
+        ds = cf.decode(ds.load())  # times in s, the string labels of model and region
     rename = {}
     for names in (_GAUGE_TIME, _GAUGE_X):
         old = [n for n in names[1:] if n in ds.variables or n in ds.dims]
