@@ -231,3 +231,31 @@ def test_both_models_members_give_their_comparison_metrics(tmp_path: Path) -> No
     assert set(m.data_vars) == {"runup", "eta_rmse"}
     assert list(m["model"].values) == ["boussinesq", "sph"]
     assert float(m["runup"].sel(model="sph")) == 0.02
+
+
+def test_progress_line_counts_and_eta() -> None:
+    from pywrap.sweep.progress import SweepProgress
+
+    bar = SweepProgress(8, enabled=False)
+    assert bar.text(2).endswith("0/8 done, 2 running, 0 failed  ETA ?")
+    bar.count("finished")  # skipped: done before this session, not in the rate
+    bar.start -= 10.0  # 10 s into the session, two members ended
+    bar.count("finished", fresh=True)
+    bar.count("failed", fresh=True)
+    # 5 left at 10 s / 2 members: 25 s
+    assert bar.text(1) == "sweep [#######             ] 2/8 done, 1 running, 1 failed  ETA 25s"
+
+
+def test_member_command_is_the_run_command_line(tmp_path: Path) -> None:
+    """The contract with the CLI: run-<model> CASE --out DIR/members/<id> --set ... --t-end;
+    resume DIR; a rerun adds --overwrite."""
+    d = sweep.plan("plane_beach", {"wavemaker.height": [0.01]}, overrides=["time.dt=0.0005"],
+                   t_end=1.0)
+    m = d.members()[0]
+    argv = members.command(d, m, str(tmp_path), "run")
+    assert argv[1:] == ["-m", "pywrap", "run-boussinesq", "plane_beach", "--out",
+                        str(tmp_path / "members" / "000_height=0.01"), "--set", "time.dt=0.0005",
+                        "--set", "wavemaker.height=0.01", "--t-end", "1.0"]
+    assert members.command(d, m, str(tmp_path), "rerun")[-1] == "--overwrite"
+    assert members.command(d, m, str(tmp_path), "resume")[3:] == [
+        "resume", str(tmp_path / "members" / "000_height=0.01")]

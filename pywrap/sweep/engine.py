@@ -83,6 +83,12 @@ def _message(run_dir: Path) -> str:
     return " ".join(text.split())[:300]
 
 
+def design_name() -> str:
+    from .design import NAME
+
+    return NAME
+
+
 def run_member(design: Design, member: Member, out: str, threads: int, retry_failed: bool,
                checkpoint_every: float | None, token: str) -> dict[str, Any]:
     """The Dask task of one member: run, resume or skip it; what happened, as a dict
@@ -95,6 +101,10 @@ def run_member(design: Design, member: Member, out: str, threads: int, retry_fai
         from distributed import get_worker
 
         result["worker"] = get_worker().address
+    if not (sweep_dir / design_name()).is_file():
+        return {**result, "state": "failed", "wall": 0.0, "message": (
+            f"the sweep folder {out} is not visible on this worker (host {result['host']}): "
+            "it must be on a file system every worker shares, at the same path")}
     while (state := mb.folder_state(run_dir)) == "running":  # e.g. the member process of
         if _stop_asked(sweep_dir, token):                  # a lost worker still stopping
             return {**result, "state": "interrupted", "message": "stopped before it started",
@@ -228,7 +238,7 @@ def execute(design: Design, out: str | os.PathLike[str], client: Any, threads_pe
             retry_failed: bool = False, checkpoint_every: float | None = None,
             say: Callable[[str], None] = print, bar: bool | None = None) -> Outcome:
     """Run the members of a validated, recorded design on the client's cluster."""
-    out = Path(out)
+    out = Path(os.path.abspath(out))  # the workers' working folders are not ours
     mlist = design.members()
     by_id = {m.id: m for m in mlist}
     token = uuid.uuid4().hex
