@@ -158,10 +158,12 @@ def test_interrupted_sweep_is_resumed(tmp_path: Path) -> None:
     args = [*PY, "sweep", "plane_beach@resolved", "--vary", "wavemaker.height=0.01,0.02",
             "--t-end", "6", "--checkpoint-every", "1", "--workers", "2", "--out", str(out)]
     sweep = subprocess.Popen(args, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                             text=True)
+                             text=True, start_new_session=True)
     try:
         _wait(lambda: _running_member(out, 0.2), 240, "a running member", [sweep])
-        sweep.send_signal(signal.SIGINT)  # as Ctrl-C, to the sweep process alone
+        # Ctrl-C at a terminal: SIGINT to the sweep's whole process group; each member must
+        # get one stop request only (a second one stops it without a checkpoint)
+        os.killpg(sweep.pid, signal.SIGINT)
         text, _ = sweep.communicate(timeout=200)
     finally:
         if sweep.poll() is None:
@@ -177,5 +179,16 @@ def test_interrupted_sweep_is_resumed(tmp_path: Path) -> None:
         launches = _launches(out / "members" / name)
         if state == "interrupted":
             assert launches == ["run", "resume"], (name, launches)
+            resumed = name
         else:
             assert launches == ["run"], (name, launches)
+    # the resumed member equals the same run made at one go, bit for bit
+    single = tmp_path / "single"
+    height = resumed.split("=", 1)[1]
+    subprocess.run([*PY, "run-boussinesq", "plane_beach@resolved", "--out", str(single),
+                    "--t-end", "6", "--set", f"wavemaker.height={height}"], check=True,
+                   env=ENV, capture_output=True, timeout=300)
+    a = xr.open_dataset(single / "boussinesq.nc")
+    b = xr.open_dataset(out / "members" / resumed / "boussinesq.nc")
+    for v in a.data_vars:
+        np.testing.assert_array_equal(a[v].values, b[v].values, err_msg=v)

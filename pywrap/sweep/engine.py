@@ -111,7 +111,10 @@ def run_member(design: Design, member: Member, out: str, threads: int, retry_fai
                     "wall": time.time() - t0}
         time.sleep(POLL)
     action = mb.action_for(state, retry_failed)
-    if action is None or _stop_asked(sweep_dir, token):
+    if action is not None and _stop_asked(sweep_dir, token):
+        return {**result, "state": "interrupted", "wall": 0.0,
+                "message": "not started: the sweep was stopped"}
+    if action is None:
         msg = _message(run_dir) if state == "failed" else ""
         return {**result, "state": state, "message": msg, "wall": 0.0}
     argv = mb.command(design, member, out, action, checkpoint_every)
@@ -121,8 +124,10 @@ def run_member(design: Design, member: Member, out: str, threads: int, retry_fai
         stamp = datetime.now(timezone.utc).isoformat(timespec="seconds")
         log.write(f"--- {stamp} {result['host']} ({action}): {' '.join(argv)}\n")
         log.flush()
+        # its own session: a Ctrl-C at the terminal reaches the sweep, which stops each
+        # member once (a second signal would stop it without a checkpoint)
         proc = subprocess.Popen(_launcher(argv), stdout=log, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, env=env)
+                                stdin=subprocess.DEVNULL, env=env, start_new_session=True)
         stopping = False
         while True:
             try:
@@ -134,7 +139,7 @@ def run_member(design: Design, member: Member, out: str, threads: int, retry_fai
                     stopping = True
     state = mb.folder_state(run_dir)
     if state in ("new", "lost", "running"):  # died before or without its status
-        state = "failed"
+        state = "interrupted" if stopping else "failed"
     if state == "finished" and rc != 0:
         state = "failed"
     return {**result, "action": action, "state": state, "returncode": rc,
