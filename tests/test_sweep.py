@@ -72,6 +72,18 @@ def test_every_member_validated_before_anything_is_written(tmp_path: Path,
     assert not out.exists()
 
 
+@pytest.mark.parametrize(("model", "vary", "fixed"), [
+    ("sph", "domain.dx=0.02,-1", ["domain.h=0.026"]),
+    ("both", "sph.domain.dx=0.02,-1", ["sph.domain.h=0.026"]),
+])
+def test_sph_members_validated_too(model: str, vary: str, fixed: list[str]) -> None:
+    with pytest.raises(CaseError) as exc:
+        sweep.plan("plane_beach", [vary], model=model, overrides=fixed, t_end=2.0)
+    key = vary.split("=")[0]
+    assert str(exc.value) == (f"member 001 ({key}=-1): sph domain.dx = -1.0 is outside the "
+                              "allowed range (0, 10] m")
+
+
 def test_a_folder_of_another_design_is_refused(tmp_path: Path,
                                                capsys: pytest.CaptureFixture) -> None:
     out = tmp_path / "sweep"

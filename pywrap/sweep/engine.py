@@ -36,6 +36,7 @@ from typing import Any
 from ..errors import CaseError
 from ..runfolder import read_status
 from . import members as mb
+from .design import NAME as DESIGN_NAME
 from .design import Design, Member
 from .progress import SweepProgress
 
@@ -83,12 +84,6 @@ def _message(run_dir: Path) -> str:
     return " ".join(text.split())[:300]
 
 
-def design_name() -> str:
-    from .design import NAME
-
-    return NAME
-
-
 def run_member(design: Design, member: Member, out: str, threads: int, retry_failed: bool,
                checkpoint_every: float | None, token: str) -> dict[str, Any]:
     """The Dask task of one member: run, resume or skip it; what happened, as a dict
@@ -101,7 +96,7 @@ def run_member(design: Design, member: Member, out: str, threads: int, retry_fai
         from distributed import get_worker
 
         result["worker"] = get_worker().address
-    if not (sweep_dir / design_name()).is_file():
+    if not (sweep_dir / DESIGN_NAME).is_file():
         return {**result, "state": "failed", "wall": 0.0, "message": (
             f"the sweep folder {out} is not visible on this worker (host {result['host']}): "
             "it must be on a file system every worker shares, at the same path")}

@@ -42,8 +42,8 @@ def validate(design: Design, member: Member) -> None:
             from .. import sph
 
             nml = sph.load_namelist(case.folder, cases.parse_overrides(per_model["sph"], "sph"))
-            if design.t_end is not None:
-                nml["output"]["t_end"] = design.t_end
+            if design.t_end is not None and "t_end" in nml.get("output", {}):
+                nml["output"]["t_end"] = design.t_end  # as run-sph --t-end does
             limits.check_size(limits.size_sph(nml), False)
         elif design.model == "sph":
             raise CaseError(f"case {case.name!r} has no sph namelist")
