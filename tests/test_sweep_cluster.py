@@ -29,7 +29,7 @@ pytestmark = pytest.mark.slow
 
 PY = [sys.executable, "-m", "pywrap"]
 DASK = str(Path(sys.executable).parent / "dask")
-ENV = {**os.environ, "OMP_NUM_THREADS": "1", "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+ENV = {**os.environ, "OMP_NUM_THREADS": "1"}
 
 
 def _wait(cond, timeout: float, what: str, procs: list[subprocess.Popen] = ()) -> object:
