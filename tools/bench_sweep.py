@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tasks", type=int, default=200, help="empty tasks timed")
     args = parser.parse_args(argv)
     from pywrap import sweep
-    from pywrap.sweep import engine
+    from pywrap.sweep import design, engine, results
 
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
@@ -56,24 +56,40 @@ def main(argv: list[str] | None = None) -> int:
             walls.append(time.perf_counter() - start)
         sequential = time.perf_counter() - t0
         n = len(walls)
-        t0 = time.perf_counter()
-        ds = sweep.run("plane_beach", {"wavemaker.height": list(HEIGHTS),
-                                       "wavemaker.period": list(PERIODS)},
-                       Path(tmp) / "sweep", t_end=args.t_end, workers=args.workers,
-                       say=lambda s: None, progress=False)
-        swept = time.perf_counter() - t0
-        finished = int((ds["member_state"] == "finished").sum())
+        out = Path(tmp) / "sweep"
+        marks = [time.perf_counter()]
+        d = sweep.plan("plane_beach", {"wavemaker.height": list(HEIGHTS),
+                                       "wavemaker.period": list(PERIODS)}, t_end=args.t_end)
+        design.record(out, d)
+        marks.append(time.perf_counter())
         with engine.connect(None, args.workers, 1) as client:
+            marks.append(time.perf_counter())
+            outcome = engine.execute(d, out, client, 1, say=lambda s: None, bar=False)
+            marks.append(time.perf_counter())
             rounds = []
             for _ in range(args.tasks):
                 start = time.perf_counter()
                 client.submit(_noop, pure=False).result()
                 rounds.append(time.perf_counter() - start)
+        t_close = time.perf_counter()
+        ds = results.gather(d, out, outcome.results)
+        results.write(ds, out)
+        marks.append(time.perf_counter() - (t_close - marks[3]))  # without the empty tasks
+        swept = marks[-1] - marks[0]
+        finished = int((ds["member_state"] == "finished").sum())
+        tasks = [r["wall"] for r in outcome.results.values()]
+        phases = dict(zip(("validate", "cluster start", "members", "gather"),
+                          (b - a for a, b in zip(marks, marks[1:], strict=False)), strict=True))
     print(f"{n} plane_beach Boussinesq members of {args.t_end:g} s simulated "
           f"(load average {os.getloadavg()[0]:.1f} at the end, {os.cpu_count()} cores)")
     print(f"sequential run-boussinesq: {sequential:7.2f} s in all, median "
           f"{statistics.median(walls):.2f} s per run (min {min(walls):.2f}, max {max(walls):.2f})")
     print(f"sweep, {args.workers} workers:   {swept:7.2f} s in all ({finished}/{n} finished)")
+    print("  phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
+    print(f"  member tasks: median {statistics.median(tasks):.2f} s (the same runs alone: "
+          f"{statistics.median(walls):.2f} s), sum {sum(tasks):.1f} s")
+    print(f"  scheduling overhead per member: (workers x members phase - sum of tasks) / "
+          f"members = {(args.workers * phases['members'] - sum(tasks)) / n:.3f} s")
     print(f"speed-up sequential / sweep: {sequential / swept:.2f} (ideal {args.workers})")
     print(f"worker time per member beyond the run: "
           f"{(args.workers * swept - sum(walls)) / n:.2f} s")
