@@ -16,40 +16,36 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .. import limits
+from .. import cases, limits, registry
 from ..errors import CaseError
 from ..runfolder import process_state, read_status
 from .design import Design, Member
 
 MEMBERS = "members"
-COMMANDS = {"boussinesq": "run-boussinesq", "sph": "run-sph", "both": "run-both"}
+COMMANDS = {**{name: registry.get(name).command for name in registry.names()},
+            "both": "run-both"}
 
 
 def validate(design: Design, member: Member) -> None:
     """Refuse, before anything runs, a member whose namelist(s) a run would refuse:
     CaseError of one line naming the member, the key and its allowed range.
 
-    The one function that calls the models' Python API to validate (re-point it here when
-    that API moves): boussinesq.load_case, sph.load_namelist, limits.check_size."""
-    from .. import boussinesq, cases
-
+    Each model's namelist goes through its registry entry: the model's ``load_case`` (the
+    checks its run command makes) and its size estimate (pywrap.limits)."""
     overrides = [*design.fixed, *member.overrides]
     try:
         case = cases.find_case(design.case)
-        per_model = (cases.split_overrides(overrides, ("boussinesq", "sph"))
+        names = registry.PAIR if design.model == "both" else (design.model,)
+        per_model = (cases.split_overrides(overrides, registry.PAIR)
                      if design.model == "both" else {design.model: overrides})
-        if "sph" in per_model and case.has_model("sph"):
-            from .. import sph
-
-            nml = sph.load_namelist(case.folder, cases.parse_overrides(per_model["sph"], "sph"))
-            if design.t_end is not None and "t_end" in nml.get("output", {}):
-                nml["output"]["t_end"] = design.t_end  # as run-sph --t-end does
-            limits.check_size(limits.size_sph(nml), False)
-        elif design.model == "sph":
-            raise CaseError(f"case {case.name!r} has no sph namelist")
-        if "boussinesq" in per_model:
-            _, bnml = boussinesq.load_case(case, per_model["boussinesq"], design.t_end)
-            limits.check_size(limits.size_boussinesq(bnml), False)
+        for name in names:
+            if not case.has_model(name):
+                if design.model == "both" and name == registry.PADDLE:
+                    continue  # run-both runs such a case with the other model alone
+                raise CaseError(f"case {case.name!r} has no {name} namelist")
+            entry = registry.get(name)
+            _, nml = entry.require().load_case(case, per_model.get(name, []), design.t_end)
+            limits.check_size(entry.size(nml), False)
     except CaseError as exc:
         raise CaseError(f"{member.label()}: {' '.join(str(exc).split())}") from None
 
