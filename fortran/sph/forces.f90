@@ -5,31 +5,30 @@
 ! and the Monaghan & Kos (1999) time-step limits.
 ! As SPHysics v2.2 (ac_2D), pairs of two boundary particles are never computed.
 !
-! Layout for speed: particles are gathered in cell order (structure of arrays). The
-! partners of each particle come from a Verlet list (Verlet 1967): the pairs of the 3x3
-! cell stencil within (support + skin) h, in both directions, kept over the following
-! evaluations (both stages of a step and the steps after) until a particle has moved more
-! than skin h / 2 since the list was made or one was removed (skin 0: a fresh list at every
-! evaluation). The pairs within the support are the same set as a cell search finds. Each
-! pair is computed from both sides, so each particle sums only into its own totals: no
-! scatter into the partners, no atomics, no per-thread accumulators, and the loop over a
-! particle's fluid partners vectorises. Only the order of the sums differs from a loop over
-! the half stencil (round-off).
+! Layout for speed: particles are gathered in cell order (structure of arrays); each pair is
+! visited once (own cell upward + the cell above + the three cells of the next column) and
+! both partners are updated, into per-thread accumulators summed at the end, so the OpenMP
+! loop needs neither atomics nor a second visit of the pair.
+! With a skin (s%skin > 0) the candidates of each particle come from a Verlet list: the
+! pairs of the half stencil within (support + skin) h, with the sorted order they were
+! found in, kept over the following evaluations (both stages of a step and the steps after)
+! until a particle has moved more than skin h / 2 since the list was made or one was
+! removed. The pairs within the support are then the same set as a fresh search finds; only
+! the order of the sums differs (round-off).
 ! The SPS stress used in an evaluation is the one of the previous evaluation (its velocity
 ! gradient comes out of the same pair loop); the lag is one time step.
 module sph_forces
   use pywrap_kinds, only: dp
-  use iso_fortran_env, only: int64
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, BC_DYNAMIC, &
                        BC_REPULSIVE, SEARCH_ALL_PAIRS
-  use sph_kernels, only: kernel_table, kernel_support, table_lookup
+  use sph_kernels, only: kernel_table, kernel_support
   use sph_eos, only: tait_state
   use sph_neighbours, only: cell_list, build_cell_list
   use sph_sps, only: sps_stress, sps_width
   use sph_boundaries, only: repulsive_force
   use sph_density_diffusion, only: diffusion_params, make_diffusion_params, &
                                    density_diffusion_rate, DD_NONE
-  !$ use omp_lib, only: omp_get_num_threads, omp_get_thread_num
+  !$ use omp_lib, only: omp_get_max_threads, omp_get_thread_num
   implicit none
   private
   public :: rates, compute_rates, cell_size
@@ -56,14 +55,13 @@ module sph_forces
     real(dp), allocatable :: xs(:), zs(:), us(:), ws(:), rs(:), ms(:), pr2(:), cs(:), &
                              fl(:), wm(:), nxs(:), nzs(:), sxx(:), sxz(:), szz(:), ir(:), &
                              kp(:), tc(:)
-    real(dp), allocatable :: acc(:, :)   ! pair sums (quantity, sorted slot)
-    ! Verlet list: partners of sorted slot sa in vlist(vstart(sa):vstart(sa + 1) - 1),
-    ! fluid partners first, wall partners from vsplit(sa) on; positions and kinds when it
-    ! was made
-    integer, allocatable :: vstart(:), vsplit(:), vlist(:), kb(:)
-    ! estimated cost of the pair sums of slots 1..sa (thread shares of equal cost)
-    integer(int64), allocatable :: wcum(:)
+    real(dp), allocatable :: acc(:, :, :)   ! per-thread pair sums (quantity, slot, thread)
+    ! Verlet list: partners of sorted slot sa in vlist(vstart(sa):vstart(sa + 1) - 1);
+    ! positions and kinds when it was made; thread shares (slots lo..hi, partners up to reach)
+    ! fluid-fluid partners first, those with a wall particle from vsplit(sa) on
+    integer, allocatable :: vstart(:), vsplit(:), vlist(:), kb(:), lo(:), hi(:), reach(:)
     real(dp), allocatable :: xb(:), zb(:)
+    integer :: maxc = 0
     logical :: listed = .false.
     integer :: builds = 0                ! lists made (diagnostic)
   end type rates
@@ -72,6 +70,8 @@ module sph_forces
   integer, parameter :: QAX = 1, QAZ = 2, QDR = 3, QXU = 4, QXW = 5, QBX = 6, QBZ = 7, &
                         QUX = 8, QUZ = 9, QWX = 10, QWZ = 11, QCR = 12, QFR = 13, QMU = 14, &
                         NQ = 14   ! QMU, a maximum, last: the others are sums
+  ! thread shares are whole blocks of sorted particles
+  integer, parameter :: BLOCK = 64
 
 contains
 
@@ -88,15 +88,24 @@ contains
     type(sph_settings), intent(in) :: s
     type(kernel_table), intent(in) :: tab
     type(rates), intent(inout) :: rt
-    integer :: na, sa, i, lo, hi, nt, tid
-    logical :: repulsive, dynamic, sps, viscous
+    integer :: na, sa, i, nt, tid, stride, it
+    logical :: repulsive, dynamic, sps, viscous, use_list
     real(dp) :: q(NQ), eta2, pbnd, dtcv, fmax, h, delta_sps, vmx, csx, xwall, ftens, fa, fam
     type(diffusion_params) :: ddp
 
-    call work_arrays(n, rt)
-    if (rt%listed .and. s%skin > 0.0_dp) &
-      rt%listed = list_valid(n, x, z, kind, 0.5_dp * s%skin * s%h, rt)
-    if (.not. rt%listed .or. s%skin <= 0.0_dp) call build_verlet_list(n, x, z, kind, s, rt)
+
+    nt = 1
+    !$ nt = omp_get_max_threads()
+    call work_arrays(n, nt, rt)
+    use_list = s%skin > 0.0_dp
+    if (use_list) then
+      if (rt%listed) rt%listed = list_valid(n, x, z, kind, 0.5_dp * s%skin * s%h, rt)
+      if (.not. rt%listed) call build_verlet_list(n, x, z, kind, s, rt)
+    else
+      call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, cell_size(s), &
+                           s%search == SEARCH_ALL_PAIRS, rt%cl)
+      call stencil_shares(nt, rt)
+    end if
     na = rt%cl%nact
     repulsive = s%boundary == BC_REPULSIVE
     dynamic = s%boundary == BC_DYNAMIC
@@ -106,6 +115,7 @@ contains
     eta2 = 0.01_dp * h * h
     delta_sps = sps_width(s%dx)
     ddp = make_diffusion_params(s%dd_kind, s%dd_delta, h, s%c0, s%rho0, s%g, s%b_tait, s%gamma)
+    stride = rt%cl%stride
     pbnd = 0.0_dp
     dtcv = huge(1.0_dp)
     fmax = 0.0_dp
@@ -118,8 +128,10 @@ contains
     ftens = merge(1.0_dp, 0.0_dp, s%tensile .and. tab%inv_wref > 0.0_dp)
 
     ! one parallel region per evaluation: gather, pair sums, per-particle results
-    !$omp parallel default(shared) private(sa, i, q, lo, hi, nt, tid) &
+    !$omp parallel default(shared) private(tid, it, sa, i, q) &
     !$omp reduction(+:pbnd) reduction(min:dtcv) reduction(max:fmax, vmx, csx)
+    tid = 1
+    !$ tid = omp_get_thread_num() + 1
     !$omp do schedule(static)
     do sa = 1, na
       i = rt%cl%order(sa)
@@ -127,6 +139,8 @@ contains
       rt%rs(sa) = rho(i); rt%ms(sa) = mass(i); rt%nxs(sa) = nxb(i); rt%nzs(sa) = nzb(i)
       rt%ir(sa) = 1.0_dp / rho(i)
       rt%fl(sa) = merge(1.0_dp, 0.0_dp, kind(i) == KIND_FLUID)
+      ! pairs with kp_a + kp_b = 0, two boundary particles, are skipped (SPHysics ac_2D)
+      rt%kp(sa) = rt%fl(sa)
       ! mass of particle b in the SPH sums: every particle with dynamic boundaries,
       ! fluid only with repulsive ones
       rt%wm(sa) = merge(1.0_dp, rt%fl(sa), dynamic) * mass(i)
@@ -137,21 +151,20 @@ contains
                                 rt%pr2(sa) > 0.0_dp)
       rt%sxx(sa) = rt%txx(i); rt%sxz(sa) = rt%txz(i); rt%szz(sa) = rt%tzz(i)
     end do
-    !$omp end do
-    ! the same static shares as the gather above: each thread works mostly on the particles
-    ! it gathered itself, in a slab of the flume (cells numbered z fastest)
-    nt = 1
-    tid = 0
-    !$ nt = omp_get_num_threads()
-    !$ tid = omp_get_thread_num()
-    lo = share_start(tid, nt, na, rt%wcum)
-    hi = share_start(tid + 1, nt, na, rt%wcum) - 1
-    if (hi >= lo) &
-      call pair_block(lo, hi, na, size(rt%vlist), rt%vstart, rt%vsplit, rt%vlist, rt%xs, &
-                      rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%wm, rt%ir, rt%pr2, rt%cs, rt%fl, &
-                      rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%tc, repulsive, dynamic, sps, &
-                      viscous, s%lo_shao, h, s%alpha_visc, s%beta_visc, eta2, s%nu, &
-                      s%nu_wall, s%dx, s%c0, s%g, s%h_swl, xwall, tab, rt%acc, vmx, ddp)
+    !$omp end do nowait
+    rt%acc(:, rt%lo(tid):rt%reach(tid), tid) = 0.0_dp
+    !$omp barrier
+    ! static shares, about those of the gather above: each thread works mostly on the
+    ! particles it gathered itself, in a slab of the flume (cells numbered z fastest);
+    ! measured faster than dynamic blocks, whose data keeps moving between the cores' caches
+    if (rt%hi(tid) >= rt%lo(tid)) &
+      call pair_block(rt%lo(tid), rt%hi(tid), na, size(rt%cl%start), rt%cl%start, rt%cl%cell, &
+                      stride, use_list, size(rt%vlist), rt%vstart, rt%vsplit, rt%vlist, rt%xs, rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%wm, rt%ir, &
+                      rt%pr2, rt%cs, rt%fl, rt%kp, rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, &
+                      rt%tc, repulsive, sps, viscous, s%lo_shao, h, s%alpha_visc, &
+                      s%beta_visc, eta2, s%nu, s%nu_wall, s%dx, s%c0, s%g, s%h_swl, xwall, &
+                      tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp)
+    !$omp barrier
     ! removed particles have no rates
     !$omp do schedule(static)
     do i = 1, n
@@ -161,9 +174,14 @@ contains
       rt%txx(i) = 0.0_dp; rt%txz(i) = 0.0_dp; rt%tzz(i) = 0.0_dp
     end do
     !$omp end do nowait
-    ! each thread finishes the particles it summed (no barrier needed before)
-    do sa = lo, hi
-      q = rt%acc(:, sa)
+    !$omp do schedule(static)
+    do sa = 1, na
+      q = 0.0_dp
+      do it = 1, nt
+        if (sa < rt%lo(it) .or. sa > rt%reach(it)) cycle
+        q(1:NQ - 1) = q(1:NQ - 1) + rt%acc(1:NQ - 1, sa, it)
+        q(QMU) = max(q(QMU), rt%acc(QMU, sa, it))
+      end do
       i = rt%cl%order(sa)
       rt%crossed(i) = merge(1, 0, q(QCR) > 0.5_dp .and. q(QFR) < 0.5_dp)
       ! repulsive walls carry no density; dynamic ones do (Crespo et al. 2007)
@@ -191,6 +209,7 @@ contains
         rt%txx(i) = 0.0_dp; rt%txz(i) = 0.0_dp; rt%tzz(i) = 0.0_dp
       end if
     end do
+    !$omp end do
     !$omp end parallel
     rt%power_bnd = pbnd
     rt%dt_cv = dtcv
@@ -211,53 +230,54 @@ contains
     end do
   end subroutine compute_rates
 
-  ! (Re)allocate the work arrays of rt for n particles; the SPS stress starts at zero.
-  subroutine work_arrays(n, rt)
-    integer, intent(in) :: n
+  ! (Re)allocate the work arrays of rt for n particles and nt threads; the SPS stress starts
+  ! at zero.
+  subroutine work_arrays(n, nt, rt)
+    integer, intent(in) :: n, nt
     type(rates), intent(inout) :: rt
     if (allocated(rt%ax)) then
-      if (size(rt%ax) == n) return
-      deallocate(rt%vstart, rt%vsplit, rt%vlist, rt%kb, rt%xb, rt%zb, rt%wcum)
+      if (size(rt%ax) == n .and. size(rt%acc, 3) == nt) return
+      deallocate(rt%vstart, rt%vsplit, rt%vlist, rt%kb, rt%lo, rt%hi, rt%reach, rt%xb, rt%zb)
       deallocate(rt%crossed, rt%ax, rt%az, rt%drho, rt%xu, rt%xw, rt%txx, rt%txz, rt%tzz, &
                  rt%xs, rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%pr2, rt%cs, rt%fl, rt%wm, &
-                 rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%ir, rt%tc, rt%acc)
+                 rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%ir, rt%kp, rt%tc, rt%acc)
     end if
     allocate(rt%crossed(n), rt%ax(n), rt%az(n), rt%drho(n), rt%xu(n), rt%xw(n), rt%txx(n), &
              rt%txz(n), rt%tzz(n), rt%xs(n), rt%zs(n), rt%us(n), rt%ws(n), rt%rs(n), rt%ms(n), &
              rt%pr2(n), rt%cs(n), rt%fl(n), rt%wm(n), rt%nxs(n), rt%nzs(n), rt%sxx(n), &
-             rt%sxz(n), rt%szz(n), rt%ir(n), rt%tc(n), rt%acc(NQ, n))
-    allocate(rt%vstart(n + 1), rt%vsplit(n), rt%vlist(max(1, 32 * n)), rt%kb(n), rt%xb(n), &
-             rt%zb(n), rt%wcum(0:n))
+             rt%sxz(n), rt%szz(n), rt%ir(n), rt%kp(n), rt%tc(n), rt%acc(NQ, n, nt))
+    allocate(rt%vstart(n + 1), rt%vsplit(n), rt%vlist(max(1, 16 * n)), rt%kb(n), rt%lo(nt), rt%hi(nt), &
+             rt%reach(nt), rt%xb(n), rt%zb(n))
     rt%txx = 0.0_dp; rt%txz = 0.0_dp; rt%tzz = 0.0_dp
     rt%crossed = 0
     rt%listed = .false.
   end subroutine work_arrays
 
-  ! First slot of thread share t (0-based) of nt: the shares split the cost wcum of the
-  ! na slots in equal parts (share nt starts after the last slot).
-  pure function share_start(t, nt, na, wcum) result(sa)
-    integer, intent(in) :: t, nt, na
-    integer(int64), intent(in) :: wcum(0:na)
-    integer :: sa, lo, hi, mid
-    integer(int64) :: target
-    if (t >= nt) then
-      sa = na + 1
-      return
-    end if
-    target = (wcum(na) * t) / nt
-    ! the first sa with wcum(sa - 1) >= target
-    lo = 1
-    hi = na + 1
-    do while (lo < hi)
-      mid = (lo + hi) / 2
-      if (wcum(mid - 1) >= target) then
-        hi = mid
-      else
-        lo = mid + 1
-      end if
+  ! Thread shares of the cell-stencil search: static shares of whole blocks; thread t sums
+  ! the pairs of slots lo(t)..hi(t) and touches partner slots up to reach(t) (the half
+  ! stencil only looks forward), so its accumulator is zeroed and summed on lo(t)..reach(t)
+  ! only. Also the longest candidate list of one particle (own cell and the one above,
+  ! three cells of the next column).
+  subroutine stencil_shares(nt, rt)
+    integer, intent(in) :: nt
+    type(rates), intent(inout) :: rt
+    integer :: it, nblock, na, stride, c
+    na = rt%cl%nact
+    stride = rt%cl%stride
+    rt%maxc = 1
+    do c = stride + 1, stride * (rt%cl%ncx + 1) - 2
+      rt%maxc = max(rt%maxc, rt%cl%start(c + 2) - rt%cl%start(c) + &
+                    rt%cl%start(c + stride + 2) - rt%cl%start(c + stride - 1))
     end do
-    sa = lo
-  end function share_start
+    nblock = (na + BLOCK - 1) / BLOCK
+    do it = 1, nt
+      rt%lo(it) = ((it - 1) * nblock / nt) * BLOCK + 1
+      rt%hi(it) = min((it * nblock / nt) * BLOCK, na)
+      rt%reach(it) = rt%hi(it)
+      if (rt%hi(it) >= rt%lo(it)) rt%reach(it) = min(na, max(rt%hi(it), &
+        rt%cl%start(rt%cl%cell(rt%hi(it)) + stride + 2) - 1))
+    end do
+  end subroutine stencil_shares
 
   ! Whether the Verlet list of rt still holds every pair within the support: no particle
   ! has moved more than half the skin (dmax) since it was made and none was removed.
@@ -282,26 +302,26 @@ contains
     ok = nbad == 0
   end function list_valid
 
-  ! Verlet list (Verlet 1967): cells of (support + skin) h sorted as in build_cell_list; for
-  ! each sorted slot, the other slots of the 3x3 cells around its own within
-  ! (support + skin) h, fluid partners first, pairs of two boundary particles left out
-  ! (SPHysics ac_2D). Counted, then filled.
+  ! Verlet list (Verlet 1967) of the half stencil: cells of (support + skin) h sorted as
+  ! in build_cell_list; for each sorted slot, the later slots of its own cell and the cell
+  ! above and the slots of the three cells of the next column within (support + skin) h,
+  ! pairs of two boundary particles left out (SPHysics ac_2D). Counted, then filled.
   subroutine build_verlet_list(n, x, z, kind, s, rt)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n)
     type(sph_settings), intent(in) :: s
     type(rates), intent(inout) :: rt
-    integer :: na, sa, sb, d, s1, s2, c, stride, cnt, cntw, i, fill
+    integer :: na, sa, sb, k, s1, s2, c, stride, cnt, cntw, nt, it, nblock, i, fill
     real(dp) :: rl, rl2, xa, za
     logical :: fa, fb
-    rl = cell_size(s) + max(s%skin, 0.0_dp) * s%h
+    rl = cell_size(s) + s%skin * s%h
     call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, rl, &
                          s%search == SEARCH_ALL_PAIRS, rt%cl)
     na = rt%cl%nact
     stride = rt%cl%stride
     rl2 = rl * rl
     do fill = 0, 1
-      !$omp parallel do schedule(static) private(i, sb, d, s1, s2, c, cnt, cntw, xa, za, fa, fb)
+      !$omp parallel do schedule(static) private(i, sb, k, s1, s2, c, cnt, cntw, xa, za, fa, fb)
       do sa = 1, na
         i = rt%cl%order(sa)
         xa = x(i); za = z(i)
@@ -309,15 +329,18 @@ contains
         c = rt%cl%cell(sa)
         cnt = 0
         cntw = 0
-        do d = -1, 1
-          s1 = rt%cl%start(c + d * stride - 1)
-          s2 = rt%cl%start(c + d * stride + 2) - 1
+        s1 = sa + 1
+        s2 = rt%cl%start(c + 2) - 1
+        do k = 1, 2
+          if (k == 2) then
+            s1 = rt%cl%start(c + stride - 1)
+            s2 = rt%cl%start(c + stride + 2) - 1
+          end if
           do sb = s1, s2
-            if (sb == sa) cycle
             fb = kind(rt%cl%order(sb)) == KIND_FLUID
             if (.not. (fa .or. fb)) cycle
             if ((xa - x(rt%cl%order(sb)))**2 + (za - z(rt%cl%order(sb)))**2 >= rl2) cycle
-            if (fb) then
+            if (fa .and. fb) then
               if (fill == 1) rt%vlist(rt%vstart(sa) + cnt) = sb
               cnt = cnt + 1
             else
@@ -334,11 +357,9 @@ contains
       !$omp end parallel do
       if (fill == 0) then
         rt%vstart(1) = 1
-        rt%wcum(0) = 0
+        rt%maxc = 1
         do sa = 1, na
-          ! cost: a fluid partner in the SIMD loop 1, a wall partner (scalar) 4, the
-          ! particle's own set-up 8 (measured shares of the pair loop)
-          rt%wcum(sa) = rt%wcum(sa - 1) + 8 + rt%vsplit(sa) + 4 * (rt%vstart(sa + 1) - rt%vsplit(sa))
+          rt%maxc = max(rt%maxc, rt%vstart(sa + 1))
           rt%vsplit(sa) = rt%vstart(sa) + rt%vsplit(sa)
           rt%vstart(sa + 1) = rt%vstart(sa) + rt%vstart(sa + 1)
         end do
@@ -348,6 +369,18 @@ contains
         end if
       end if
     end do
+    ! thread shares of whole blocks; partners reach forward only
+    nt = size(rt%lo)
+    nblock = (na + BLOCK - 1) / BLOCK
+    do it = 1, nt
+      rt%lo(it) = ((it - 1) * nblock / nt) * BLOCK + 1
+      rt%hi(it) = min((it * nblock / nt) * BLOCK, na)
+      rt%reach(it) = rt%hi(it)
+      do sa = rt%lo(it), rt%hi(it)
+        if (rt%vstart(sa + 1) > rt%vstart(sa)) &
+          rt%reach(it) = max(rt%reach(it), maxval(rt%vlist(rt%vstart(sa):rt%vstart(sa + 1) - 1)))
+      end do
+    end do
     rt%xb = x
     rt%zb = z
     rt%kb = kind
@@ -355,103 +388,121 @@ contains
     rt%builds = rt%builds + 1
   end subroutine build_verlet_list
 
-  ! The pair sums of the sorted particles lo..hi over their partners in the Verlet list
-  ! (both directions: every pair is computed from each side, so each particle only writes
-  ! its own sums): continuity (B.1), momentum (B.2, eq. 10) with the artificial viscosity
+  ! The pair sums of the sorted particles lo..hi with their partners of the half stencil
+  ! (later particles of the own cell and the cell above, then the three cells of the next
+  ! column): continuity (B.1), momentum (B.2, eq. 10) with the artificial viscosity
   ! (eqs. 14-16), laminar viscosity (eq. 11), SPS stress divergence, repulsive wall force
   ! (Monaghan & Kos 1999), XSPH (eq. 13) and the velocity gradient for the SPS stress.
-  ! A fluid particle's fluid partners come first: their loop holds the sums with the wall
-  ! terms dropped (fl = 1, m_b in every sum) and is vectorised (SIMD over the partners,
-  ! gathered by index); partners beyond the support have W = F = 0 and mu = 0 there, so
-  ! they add exact zeros. Its wall partners follow in the general form (scalar). A wall
-  ! particle only needs its density rate (dynamic walls) from its fluid partners.
-  ! acc(:, sa) receives the sums of particle sa. Explicit-shape arrays: the compiler may
-  ! keep their addresses in registers (no aliasing).
-  subroutine pair_block(lo, hi, na, nlist, vstart, vsplit, vlist, xs, zs, us, ws, rs, ms, &
-                        wm, ir, pr2, cs, fl, nxs, nzs, txx, txz, tzz, tc, repulsive, dynamic, &
-                        sps, viscous, lo_shao, h, alpha, beta, eta2, nu, nu_wall, dx, c0, g, &
-                        h_swl, xwall, tab, acc, vmax, ddp)
-    integer, intent(in) :: lo, hi, na, nlist, vstart(na + 1), vsplit(na), vlist(nlist)
+  ! Sums of particle a stay in scalars; partner b is updated in acc. Explicit-shape
+  ! arrays: the compiler may keep their addresses in registers (no aliasing).
+  ! Each particle first collects its partners within the support (a branch-free
+  ! compaction) in two lists, fluid-fluid pairs and pairs with a wall particle; the
+  ! fluid-fluid list, most pairs, runs the same sums with the wall terms dropped
+  ! (fl = 1, m_b in every sum), the other list the general form.
+  subroutine pair_block(lo, hi, na, nstart, start, cell, stride, use_list, nlist, vstart, &
+                        vsplit, vlist, xs, zs, us, ws, rs, ms, wm, &
+                        ir, pr2, cs, fl, kp, nxs, nzs, txx, txz, tzz, tc, repulsive, sps, &
+                        viscous, lo_shao, h, alpha, beta, eta2, nu, nu_wall, dx, c0, g, h_swl, &
+                        xwall, tab, maxc, acc, vmax, ddp)
+    integer, intent(in) :: lo, hi, na, nstart, start(0:nstart - 1), cell(na), stride, maxc, &
+                           nlist, vstart(na + 1), vsplit(na), vlist(nlist)
+    logical, intent(in) :: use_list
     real(dp), intent(in) :: xs(na), zs(na), us(na), ws(na), rs(na), ms(na), wm(na), ir(na), &
-                            pr2(na), cs(na), fl(na), nxs(na), nzs(na), txx(na), &
+                            pr2(na), cs(na), fl(na), kp(na), nxs(na), nzs(na), txx(na), &
                             txz(na), tzz(na), tc(na)
-    logical, intent(in) :: repulsive, dynamic, sps, viscous, lo_shao
+    logical, intent(in) :: repulsive, sps, viscous, lo_shao
     real(dp), intent(in) :: h, alpha, beta, eta2, nu, nu_wall, dx, c0, g, h_swl, xwall
     type(kernel_table), intent(in) :: tab
     real(dp), intent(inout) :: acc(NQ, na), vmax
     type(diffusion_params), intent(in) :: ddp   ! density diffusion (density_diffusion.f90)
-    integer :: sa, sb, k, it
-    real(dp) :: xa, za, ua, wa, ra, pa2, ca, wma, ma, ira, txa, txza, tza, r2max, &
+    integer :: nb(maxc), nw(maxc)
+    integer :: sa, sb, j, m, mw, c, k, s1, s2, it
+    real(dp) :: xa, za, ua, wa, ra, pa2, ca, fla, wma, ma, ira, txa, txza, tza, r2max, kpa, &
                 drx, drz, r2, ts, wk, fk, dvx, dvz, vr, mu, rsum, pia, pij, fx, fz, fxa, fza, &
-                nuab, xk, gx, gz, vb, sum_ax, sum_az, sum_dr, sum_xu, sum_xw, &
-                sum_bx, sum_bz, sum_ux, sum_uz, sum_wx, sum_wz, sum_mu, mb, &
-                sum_cr, sum_fr, tca, fab, iwr, vmx, inside, clo, clam, csps
-    integer :: side
+                fxb, fzb, nuab, xk, gx, gz, vb, sum_ax, sum_az, sum_dr, sum_xu, sum_xw, &
+                sum_bx, sum_bz, sum_ux, sum_uz, sum_wx, sum_wz, sum_mu, mb, dfk, &
+                sum_cr, sum_fr, tca, fab, iwr, xfb, vmx
+    integer :: near, ff, side
     r2max = tab%r2max
     iwr = tab%inv_wref
     vmx = vmax
-    ! the fluid-fluid viscous term as factors of one expression (no branch in the SIMD
-    ! loop): Lo & Shao (2002) with clo = 4 nu, eq. (11) with clam = 2 nu
-    clo = merge(4.0_dp * nu, 0.0_dp, viscous .and. lo_shao)
-    clam = merge(2.0_dp * nu, 0.0_dp, viscous .and. .not. lo_shao)
-    csps = merge(1.0_dp, 0.0_dp, sps)
     do sa = lo, hi
+      fla = fl(sa)
+      kpa = kp(sa)
       xa = xs(sa); za = zs(sa); ua = us(sa); wa = ws(sa); ra = rs(sa)
       pa2 = pr2(sa); ca = cs(sa); wma = wm(sa); ma = ms(sa); ira = ir(sa)
       txa = txx(sa); txza = txz(sa); tza = tzz(sa); tca = tc(sa)
-      sum_dr = 0.0_dp
-      if (fl(sa) == 0.0_dp) then
-        ! a wall particle: its partners are fluid particles; (B.1) with dynamic walls
-        ! (repulsive ones carry no density)
-        if (dynamic) then
-          !$omp simd reduction(+:sum_dr) private(sb, drx, drz, r2, inside, ts, it, fk, vr)
-          do k = vstart(sa), vstart(sa + 1) - 1
-            sb = vlist(k)
-            drx = xa - xs(sb)
-            drz = za - zs(sb)
-            r2 = drx * drx + drz * drz
-            inside = merge(1.0_dp, 0.0_dp, r2 < r2max)
-            ts = min(r2, r2max) * tab%inv_dr2
-            it = int(ts)
-            ts = ts - real(it, dp)
-            fk = inside * (tab%wf(2, it) + ts * (tab%wf(2, it + 1) - tab%wf(2, it)))
-            vr = (ua - us(sb)) * drx + (wa - ws(sb)) * drz
-            sum_dr = sum_dr + wm(sb) * fk * vr
-          end do
-        end if
-        acc(:, sa) = 0.0_dp
-        acc(QDR, sa) = sum_dr
-        cycle
+      c = cell(sa)
+      m = 0
+      mw = 0
+      if (use_list) then
+        ! the Verlet list holds no pair of two boundary particles, its fluid-fluid pairs
+        ! first
+        do k = vstart(sa), vsplit(sa) - 1
+          sb = vlist(k)
+          drx = xa - xs(sb)
+          drz = za - zs(sb)
+          nb(m + 1) = sb
+          m = m + merge(1, 0, drx * drx + drz * drz < r2max)
+        end do
+        do k = vsplit(sa), vstart(sa + 1) - 1
+          sb = vlist(k)
+          drx = xa - xs(sb)
+          drz = za - zs(sb)
+          nw(mw + 1) = sb
+          mw = mw + merge(1, 0, drx * drx + drz * drz < r2max)
+        end do
       end if
-      sum_ax = 0.0_dp; sum_az = 0.0_dp; sum_xu = 0.0_dp; sum_xw = 0.0_dp
+      s1 = sa + 1
+      s2 = start(c + 2) - 1
+      do k = 1, merge(0, 2, use_list)
+        if (k == 2) then
+          s1 = start(c + stride - 1)
+          s2 = start(c + stride + 2) - 1
+        end if
+        do sb = s1, s2
+          drx = xa - xs(sb)
+          drz = za - zs(sb)
+          r2 = drx * drx + drz * drz
+          ! 0/1 by arithmetic, not branches (about 2 in 3 candidates are rejected, in no
+          ! predictable pattern)
+          near = merge(1, 0, r2 < r2max) * merge(1, 0, kpa + kp(sb) > 0.5_dp)
+          ff = merge(1, 0, fla + fl(sb) > 1.5_dp)
+          nb(m + 1) = sb
+          nw(mw + 1) = sb
+          m = m + near * ff
+          mw = mw + near * (1 - ff)
+        end do
+      end do
+      sum_ax = 0.0_dp; sum_az = 0.0_dp; sum_dr = 0.0_dp; sum_xu = 0.0_dp; sum_xw = 0.0_dp
       sum_bx = 0.0_dp; sum_bz = 0.0_dp; sum_ux = 0.0_dp; sum_uz = 0.0_dp; sum_wx = 0.0_dp
       sum_wz = 0.0_dp; sum_mu = 0.0_dp; sum_cr = 0.0_dp; sum_fr = 0.0_dp
-      ! fluid partners: the general loop below with fl_a = fl_b = 1, w_b = m_b
-      !$omp simd reduction(+:sum_dr, sum_ax, sum_az, sum_xu, sum_xw, sum_ux, sum_uz, &
-      !$omp&                 sum_wx, sum_wz) reduction(max:sum_mu, vmx) &
-      !$omp& private(sb, drx, drz, r2, inside, ts, it, wk, fk, dvx, dvz, vr, mb, mu, rsum, &
-      !$omp&         pia, fab, pij, fx, fz, nuab, fxa, fza, xk, gx, gz, vb)
-      do k = vstart(sa), vsplit(sa) - 1
-        sb = vlist(k)
+      ! fluid-fluid pairs: the general loop below with fl_a = fl_b = 1, w_b = m_b
+      do j = 1, m
+        sb = nb(j)
         drx = xa - xs(sb)
         drz = za - zs(sb)
         r2 = drx * drx + drz * drz
-        inside = merge(1.0_dp, 0.0_dp, r2 < r2max)
-        ! kernel W and F from the table (table_lookup of kernels.f90, inlined by hand)
-        ts = min(r2, r2max) * tab%inv_dr2
-        it = int(ts)
-        ts = ts - real(it, dp)
-        wk = inside * (tab%wf(1, it) + ts * (tab%wf(1, it + 1) - tab%wf(1, it)))
-        fk = inside * (tab%wf(2, it) + ts * (tab%wf(2, it + 1) - tab%wf(2, it)))
         dvx = ua - us(sb)
         dvz = wa - ws(sb)
+        ts = r2 * tab%inv_dr2
+        it = int(ts)
+        ts = ts - real(it, dp)
+        wk = tab%wf(1, it) + ts * (tab%wf(1, it + 1) - tab%wf(1, it))
+        fk = tab%wf(2, it) + ts * (tab%wf(2, it + 1) - tab%wf(2, it))
         vr = dvx * drx + dvz * drz
         mb = ms(sb)
         ! (B.1)
         sum_dr = sum_dr + mb * fk * vr
+        acc(QDR, sb) = acc(QDR, sb) + ma * fk * vr
+        if (ddp%kind /= DD_NONE) then   ! delta-SPH (density_diffusion.f90)
+          sum_dr = sum_dr + density_diffusion_rate(ddp, ra, rs(sb), drz, fk, mb)
+          acc(QDR, sb) = acc(QDR, sb) + density_diffusion_rate(ddp, rs(sb), ra, -drz, fk, ma)
+        end if
         ! (eqs. 14-15)
-        mu = inside * (h * vr / (r2 + eta2))
+        mu = h * vr / (r2 + eta2)
         sum_mu = max(sum_mu, abs(mu))
+        acc(QMU, sb) = max(acc(QMU, sb), abs(mu))
         vmx = max(vmx, mu)
         mu = min(mu, 0.0_dp)
         rsum = 1.0_dp / (ra + rs(sb))
@@ -464,61 +515,89 @@ contains
         pij = -(pa2 + pr2(sb) + (tca + tc(sb)) * fab + pia) * fk
         fx = pij * drx
         fz = pij * drz
-        ! SPS: (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab
-        fx = fx + csps * (fk * ((txa + txx(sb)) * drx + (txza + txz(sb)) * drz))
-        fz = fz + csps * (fk * ((txza + txz(sb)) * drx + (tza + tzz(sb)) * drz))
-        ! Lo & Shao (2002) as SPHysics (viscosity_laminar_2D):
-        ! 4 nu (r . grad W) / ((rho_a + rho_b) (r^2 + eta^2)) v_ab, or (eq. 11)
-        ! 2 nu F v_ab / rho_b
-        nuab = clo * fk * r2 * rsum / (r2 + eta2) + clam * fk * ir(sb)
-        fxa = mb * fx + mb * nuab * dvx
-        fza = mb * fz + mb * nuab * dvz
+        if (sps) then
+          fx = fx + fk * ((txa + txx(sb)) * drx + (txza + txz(sb)) * drz)
+          fz = fz + fk * ((txza + txz(sb)) * drx + (tza + tzz(sb)) * drz)
+        end if
+        fxa = mb * fx
+        fza = mb * fz
+        fxb = -ma * fx
+        fzb = -ma * fz
+        if (viscous .and. lo_shao) then
+          ! Lo & Shao (2002) as SPHysics (viscosity_laminar_2D):
+          ! 4 nu (r . grad W) / ((rho_a + rho_b) (r^2 + eta^2)) v_ab
+          nuab = 4.0_dp * nu * fk * r2 * rsum / (r2 + eta2)
+          fxa = fxa + mb * nuab * dvx
+          fza = fza + mb * nuab * dvz
+          fxb = fxb - ma * nuab * dvx
+          fzb = fzb - ma * nuab * dvz
+        else if (viscous) then
+          ! (eq. 11) 2 nu F v_ab / rho_b
+          nuab = 2.0_dp * fk * nu
+          fxa = fxa + mb * nuab * dvx * ir(sb)
+          fza = fza + mb * nuab * dvz * ir(sb)
+          fxb = fxb - ma * nuab * dvx * ira
+          fzb = fzb - ma * nuab * dvz * ira
+        end if
         sum_ax = sum_ax + fxa
         sum_az = sum_az + fza
+        acc(QAX, sb) = acc(QAX, sb) + fxb
+        acc(QAZ, sb) = acc(QAZ, sb) + fzb
         ! (eq. 13)
         xk = 2.0_dp * wk * rsum
         sum_xu = sum_xu - mb * xk * dvx
         sum_xw = sum_xw - mb * xk * dvz
-        ! velocity gradient for the SPS stress, sum_b m_b/rho_b (v_b - v_a) grad_a W_ab
-        gx = -fk * drx
-        gz = -fk * drz
-        vb = csps * mb * ir(sb)
-        sum_ux = sum_ux + vb * dvx * gx
-        sum_uz = sum_uz + vb * dvx * gz
-        sum_wx = sum_wx + vb * dvz * gx
-        sum_wz = sum_wz + vb * dvz * gz
+        acc(QXU, sb) = acc(QXU, sb) + ma * xk * dvx
+        acc(QXW, sb) = acc(QXW, sb) + ma * xk * dvz
+        if (sps) then
+          ! velocity gradient: the b sums use m_a/rho_a, the a sums m_b/rho_b
+          dfk = -fk
+          gx = dfk * drx
+          gz = dfk * drz
+          vb = mb * ir(sb)
+          sum_ux = sum_ux + vb * dvx * gx
+          sum_uz = sum_uz + vb * dvx * gz
+          sum_wx = sum_wx + vb * dvz * gx
+          sum_wz = sum_wz + vb * dvz * gz
+          vb = ma * ira
+          acc(QUX, sb) = acc(QUX, sb) + vb * dvx * gx
+          acc(QUZ, sb) = acc(QUZ, sb) + vb * dvx * gz
+          acc(QWX, sb) = acc(QWX, sb) + vb * dvz * gx
+          acc(QWZ, sb) = acc(QWZ, sb) + vb * dvz * gz
+        end if
       end do
-      if (ddp%kind /= DD_NONE) then   ! delta-SPH (density_diffusion.f90)
-        do k = vstart(sa), vsplit(sa) - 1
-          sb = vlist(k)
-          drx = xa - xs(sb)
-          drz = za - zs(sb)
-          r2 = drx * drx + drz * drz
-          if (r2 >= r2max) cycle
-          call table_lookup(tab, r2, wk, fk)
-          sum_dr = sum_dr + density_diffusion_rate(ddp, ra, rs(sb), drz, fk, ms(sb))
-        end do
-      end if
-      ! wall partners: the general form with fl_a = 1, fl_b = 0
-      do k = vsplit(sa), vstart(sa + 1) - 1
-        sb = vlist(k)
+      ! pairs with a wall particle: the general form
+      do j = 1, mw
+        sb = nw(j)
         drx = xa - xs(sb)
         drz = za - zs(sb)
         r2 = drx * drx + drz * drz
-        if (r2 >= r2max) cycle
         dvx = ua - us(sb)
         dvz = wa - ws(sb)
         if (repulsive) then
-          ! Monaghan & Kos (1999) force on the fluid particle along the wall normal (its
-          ! reach psi < 2h, |xi| < dx is cut at the kernel support r < 2h, where R P ~ 0)
-          call repulsive_force(drx, drz, dvx, dvz, nxs(sb), nzs(sb), za, zs(sb), &
-                               us(sb), ws(sb), dx, h, c0, ca, g, h_swl, fx, fz, side)
-          sum_cr = sum_cr + merge(1.0_dp, 0.0_dp, side < 0)
-          sum_fr = sum_fr + merge(1.0_dp, 0.0_dp, side > 0)
-          sum_ax = sum_ax + fx
-          sum_az = sum_az + fz
-          sum_bx = sum_bx + fx
-          sum_bz = sum_bz + fz
+          if (fla + fl(sb) == 1.0_dp) then
+            ! Monaghan & Kos (1999) force on the fluid partner along the wall normal (its
+            ! reach psi < 2h, |xi| < dx is cut at the kernel support r < 2h, where R P ~ 0)
+            if (fla == 1.0_dp) then
+              call repulsive_force(drx, drz, dvx, dvz, nxs(sb), nzs(sb), za, zs(sb), &
+                                   us(sb), ws(sb), dx, h, c0, ca, g, h_swl, fx, fz, side)
+              sum_cr = sum_cr + merge(1.0_dp, 0.0_dp, side < 0)
+              sum_fr = sum_fr + merge(1.0_dp, 0.0_dp, side > 0)
+              sum_ax = sum_ax + fx
+              sum_az = sum_az + fz
+              sum_bx = sum_bx + fx
+              sum_bz = sum_bz + fz
+            else
+              call repulsive_force(-drx, -drz, -dvx, -dvz, nxs(sa), nzs(sa), zs(sb), za, &
+                                   ua, wa, dx, h, c0, cs(sb), g, h_swl, fx, fz, side)
+              acc(QCR, sb) = acc(QCR, sb) + merge(1.0_dp, 0.0_dp, side < 0)
+              acc(QFR, sb) = acc(QFR, sb) + merge(1.0_dp, 0.0_dp, side > 0)
+              acc(QAX, sb) = acc(QAX, sb) + fx
+              acc(QAZ, sb) = acc(QAZ, sb) + fz
+              acc(QBX, sb) = acc(QBX, sb) + fx
+              acc(QBZ, sb) = acc(QBZ, sb) + fz
+            end if
+          end if
         end if
         ! kernel W and F from the table (table_lookup of kernels.f90, inlined by hand)
         ts = r2 * tab%inv_dr2
@@ -527,20 +606,24 @@ contains
         wk = tab%wf(1, it) + ts * (tab%wf(1, it + 1) - tab%wf(1, it))
         fk = tab%wf(2, it) + ts * (tab%wf(2, it + 1) - tab%wf(2, it))
         vr = dvx * drx + dvz * drz
-        ! (B.1) d rho_a/dt = sum_b m_b v_ab . grad_a W_ab; repulsive walls carry no mass
-        ! here (wm = 0)
+        ! (B.1) d rho_a/dt = sum_b m_b v_ab . grad_a W_ab (and the same for b)
         sum_dr = sum_dr + wm(sb) * fk * vr
-        if (ddp%walls) &   ! delta-SPH with wall neighbours
-          sum_dr = sum_dr + density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
+        acc(QDR, sb) = acc(QDR, sb) + wma * fk * vr
+        if (ddp%walls) then   ! delta-SPH with wall neighbours, fluid partner only
+          sum_dr = sum_dr + fla * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
+          acc(QDR, sb) = acc(QDR, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
+                                                                        -drz, fk, wma)
+        end if
         ! (eqs. 14-15) Monaghan artificial viscosity, for approaching pairs only
         mu = h * vr / (r2 + eta2)
         sum_mu = max(sum_mu, abs(mu))
+        acc(QMU, sb) = max(acc(QMU, sb), abs(mu))
         vmx = max(vmx, mu)
         mu = min(mu, 0.0_dp)
         rsum = 1.0_dp / (ra + rs(sb))
         pia = (-alpha * 0.5_dp * (ca + cs(sb)) * mu + beta * mu * mu) * 2.0_dp * rsum
         ! Monaghan (2000) tensile term; with dynamic walls on fluid-wall pairs too (SPHysics
-        ! celij_BC_Dalrymple)
+        ! celij_BC_Dalrymple); repulsive walls carry no mass here (wm = 0)
         fab = wk * iwr
         fab = fab * fab
         fab = fab * fab
@@ -555,6 +638,8 @@ contains
         end if
         fxa = wm(sb) * fx
         fza = wm(sb) * fz
+        fxb = -wma * fx
+        fzb = -wma * fz
         if (viscous .and. repulsive) then
           ! wall viscosity of repulsive walls as SPHysics v2.2 (celij_BC_Monaghan): the fluid
           ! particle f feels V_f nu_wall (r . grad W)/(r^2 + eta^2) v_fw, its own volume V_f
@@ -562,27 +647,44 @@ contains
           nuab = nu_wall * fk * r2 / (r2 + eta2)
           fxa = fxa + ma * ira * nuab * dvx
           fza = fza + ma * ira * nuab * dvz
+          fxb = fxb - ms(sb) * ir(sb) * nuab * dvx
+          fzb = fzb - ms(sb) * ir(sb) * nuab * dvz
         else if (viscous .and. lo_shao) then
           ! dynamic walls, SPHysics' laminar viscosity (Lo & Shao 2002) with the fluid's nu
           nuab = 4.0_dp * nu * fk * r2 * rsum / (r2 + eta2)
           fxa = fxa + wm(sb) * nuab * dvx
           fza = fza + wm(sb) * nuab * dvz
+          fxb = fxb - wma * nuab * dvx
+          fzb = fzb - wma * nuab * dvz
         else if (viscous) then
-          ! (eq. 11 in B.2) laminar viscosity 2 nu F v_ab / rho_b with the wall nu
+          ! (eq. 11 in B.2) laminar viscosity 2 nu F v_ab / rho_b with the wall nu (every
+          ! pair of this list has a wall particle)
           nuab = 2.0_dp * fk * nu_wall
           fxa = fxa + ms(sb) * nuab * dvx * ir(sb)
           fza = fza + ms(sb) * nuab * dvz * ir(sb)
+          fxb = fxb - ma * nuab * dvx * ira
+          fzb = fzb - ma * nuab * dvz * ira
         end if
         sum_ax = sum_ax + fxa
         sum_az = sum_az + fza
-        ! work of the boundary on the fluid
-        sum_bx = sum_bx + fxa
-        sum_bz = sum_bz + fza
+        acc(QAX, sb) = acc(QAX, sb) + fxb
+        acc(QAZ, sb) = acc(QAZ, sb) + fzb
+        if (fla + fl(sb) < 2.0_dp) then
+          ! fluid-wall pair: work of the boundary on the fluid
+          sum_bx = sum_bx + (1.0_dp - fl(sb)) * fxa
+          sum_bz = sum_bz + (1.0_dp - fl(sb)) * fza
+          acc(QBX, sb) = acc(QBX, sb) + (1.0_dp - fla) * fxb
+          acc(QBZ, sb) = acc(QBZ, sb) + (1.0_dp - fla) * fzb
+        end if
         ! (eq. 13) XSPH: sum_b 2 m_b/(rho_a+rho_b) (v_b - v_a) W_ab over fluid neighbours
         ! and, with xwall = 1, dynamic wall particles with their own (paddle) velocity
         xk = 2.0_dp * wk * rsum
-        sum_xu = sum_xu - xwall * ms(sb) * xk * dvx
-        sum_xw = sum_xw - xwall * ms(sb) * xk * dvz
+        xfb = fl(sb) + xwall * (1.0_dp - fl(sb))
+        sum_xu = sum_xu - xfb * ms(sb) * xk * dvx
+        sum_xw = sum_xw - xfb * ms(sb) * xk * dvz
+        xfb = fla + xwall * (1.0_dp - fla)
+        acc(QXU, sb) = acc(QXU, sb) + xfb * ma * xk * dvx
+        acc(QXW, sb) = acc(QXW, sb) + xfb * ma * xk * dvz
         if (sps) then
           ! velocity gradient (eq. 9 form), sum_b m_b/rho_b (v_b - v_a) grad_a W_ab
           gx = -fk * drx
@@ -592,22 +694,27 @@ contains
           sum_uz = sum_uz + vb * dvx * gz
           sum_wx = sum_wx + vb * dvz * gx
           sum_wz = sum_wz + vb * dvz * gz
+          vb = wma * ira
+          acc(QUX, sb) = acc(QUX, sb) + vb * dvx * gx
+          acc(QUZ, sb) = acc(QUZ, sb) + vb * dvx * gz
+          acc(QWX, sb) = acc(QWX, sb) + vb * dvz * gx
+          acc(QWZ, sb) = acc(QWZ, sb) + vb * dvz * gz
         end if
       end do
-      acc(QAX, sa) = sum_ax
-      acc(QAZ, sa) = sum_az
-      acc(QDR, sa) = sum_dr
-      acc(QXU, sa) = sum_xu
-      acc(QXW, sa) = sum_xw
-      acc(QBX, sa) = sum_bx
-      acc(QBZ, sa) = sum_bz
-      acc(QUX, sa) = sum_ux
-      acc(QUZ, sa) = sum_uz
-      acc(QWX, sa) = sum_wx
-      acc(QWZ, sa) = sum_wz
-      acc(QMU, sa) = sum_mu
-      acc(QCR, sa) = sum_cr
-      acc(QFR, sa) = sum_fr
+      acc(QAX, sa) = acc(QAX, sa) + sum_ax
+      acc(QAZ, sa) = acc(QAZ, sa) + sum_az
+      acc(QDR, sa) = acc(QDR, sa) + sum_dr
+      acc(QXU, sa) = acc(QXU, sa) + sum_xu
+      acc(QXW, sa) = acc(QXW, sa) + sum_xw
+      acc(QBX, sa) = acc(QBX, sa) + sum_bx
+      acc(QBZ, sa) = acc(QBZ, sa) + sum_bz
+      acc(QUX, sa) = acc(QUX, sa) + sum_ux
+      acc(QUZ, sa) = acc(QUZ, sa) + sum_uz
+      acc(QWX, sa) = acc(QWX, sa) + sum_wx
+      acc(QWZ, sa) = acc(QWZ, sa) + sum_wz
+      acc(QMU, sa) = max(acc(QMU, sa), sum_mu)
+      acc(QCR, sa) = acc(QCR, sa) + sum_cr
+      acc(QFR, sa) = acc(QFR, sa) + sum_fr
     end do
     vmax = vmx
   end subroutine pair_block
