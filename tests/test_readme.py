@@ -40,7 +40,7 @@ def test_quick_start_is_two_commands() -> None:
 
 def test_readme_is_a_users_page() -> None:
     """About 13 KB; numerics, validation and benchmarks live in docs/, which exist."""
-    assert len(README.read_bytes()) <= 13_500
+    assert len(README.read_bytes()) <= 12_500
     for heading in ("## Quick start", "## Usage", "## Cases", "## Output", "## How to cite"):
         assert heading in _readme()
     for doc in re.findall(r"docs/[a-z_]+\.md", _readme()):
