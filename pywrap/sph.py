@@ -251,7 +251,11 @@ def _absorption_options(nml: dict[str, dict[str, Any]]) -> tuple[float, float, f
     gain = 1.0
     if wm["absorption"] != "none":
         depth = nml["geometry"]["still_water_level"] - nml["geometry"]["bed_z"]
-        gain = omega / wavemaker_transfer(wm["kind"], wm["period"], depth, wm["hinge_depth"],
+        # the piston-flap's profile is a flap's with its pivot flap_length below the bed
+        # (the correction is applied at the still-water level in that shape)
+        flap = wm["kind"] == "piston_flap"
+        gain = omega / wavemaker_transfer("flap" if flap else wm["kind"], wm["period"], depth,
+                                          wm["flap_length"] if flap else wm["hinge_depth"],
                                           ph["g"])
     tau = wm["absorption_drift_time"] or 5.0 * wm["period"]
     window = wm["absorption_window"] or 8.0 * nml["domain"]["dx"]

@@ -251,9 +251,8 @@ def check_case(nml: dict[str, dict[str, Any]]) -> None:
                 f"sph fluid box {i + 1} overlaps the bed: geometry.fluid_z0 = {z0} must be >= "
                 f"geometry.bed_z = {g['bed_z']} (allowed range [bed_z, fluid_z1))"
             )
-    if wm["absorption"] != "none" and wm["kind"] not in ("piston", "flap"):
-        raise CaseError(f"sph wavemaker.absorption = {wm['absorption']!r} needs "
-                        "wavemaker.kind 'piston' or 'flap'")
+    if wm["absorption"] != "none":
+        _check_absorption(d, g, wm)
     if wm["kind"] != "none":
         if not d["xmin"] < wm["x"] < d["xmax"]:
             raise CaseError(
@@ -284,6 +283,21 @@ def check_case(nml: dict[str, dict[str, Any]]) -> None:
         )
     if g["fill"] == "sphysics":
         _check_sphysics_fill(nml)
+
+
+def _check_absorption(d: dict[str, Any], g: dict[str, Any], wm: dict[str, Any]) -> None:
+    """Where the active absorber (fortran/sph/wave_absorption.f90) can measure and move."""
+    if wm["kind"] not in ("piston", "flap", "piston_flap"):
+        raise CaseError(f"sph wavemaker.absorption = {wm['absorption']!r} needs a paddle: "
+                        "wavemaker.kind 'piston', 'flap' or 'piston_flap' (got "
+                        f"{wm['kind']!r})")
+    window = wm["absorption_window"] or 8.0 * d["dx"]
+    room = min(g["beach_x0"], d["xmax"]) - wm["x"]
+    if not 2.0 * d["dx"] <= window < room:
+        raise CaseError(
+            f"sph wavemaker.absorption_window = {window:g} m (0: 8 dx) must cover at least two "
+            "particle columns and end on the flat bed in front of the paddle: allowed range "
+            f"[2 dx, min(beach_x0, xmax) - wavemaker.x) = [{2.0 * d['dx']:g}, {room:g}) m")
 
 
 def _check_sphysics_fill(nml: dict[str, dict[str, Any]]) -> None:

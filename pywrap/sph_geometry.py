@@ -137,7 +137,9 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
     fz_a = np.concatenate(fz)
     keep = fz_a > bed_height(fx_a, geo) + 0.45 * dx
     if wm["kind"] == "piston_flap":  # none between the rest line and the extended paddle
-        keep &= (fx_a < wm["x"]) | (fx_a > wm["x"] + paddle_extension(fz_a, nml) + 0.5 * dx)
+        # (a cell centre exactly dx/2 in front of the paddle is kept, as for the piston)
+        keep &= (fx_a < wm["x"]) | (fx_a > wm["x"] + paddle_extension(fz_a, nml)
+                                     + (0.5 - 1e-6) * dx)
     fx_a, fz_a = fx_a[keep], fz_a[keep]
     if bnd.shape[0] and fx_a.size:
         keep = _clear_of(fx_a, fz_a, bnd[:, 0], bnd[:, 1], 0.9 * dx)

@@ -19,7 +19,7 @@ module sph_integrators
   use sph_boundaries, only: remove_escaped
   use sph_density_filter, only: density_filter
   use sph_wave_absorption, only: absorption_update, paddle_face_depth
-  use sph_wavemaker, only: paddle_signal
+  use sph_wavemaker, only: paddle_target
   implicit none
   private
   public :: advance_state, time_step, time_step_sphysics
@@ -381,11 +381,11 @@ contains
 
     ! The absorption state from absorb (d_0 of the state at the first call).
     subroutine absorption_start()
-      real(dp) :: a, adot
+      real(dp) :: xs, us
       if (.not. s%wm_absorb) return
       if (absorb(5) < 0.0_dp) then
-        call paddle_signal(s, t, a, adot)
-        absorb(5) = paddle_face_depth(n, x, z, mass, kind, s, 0.5_dp * s%wm_stroke * a)
+        call paddle_target(s, t, xs, us)
+        absorb(5) = paddle_face_depth(n, x, z, mass, kind, s, xs)
         absorb(3) = t
       end if
       s%wm_xc = absorb(1); s%wm_uc = absorb(2); s%wm_tc = absorb(3); s%wm_mean = absorb(4)
@@ -394,11 +394,10 @@ contains
 
     ! Schaffer & Klopman (2000) correction from the state at the end of the step.
     subroutine absorption_step()
-      real(dp) :: a, adot
+      real(dp) :: xs, us
       if (.not. s%wm_absorb) return
-      call paddle_signal(s, t, a, adot)
-      call absorption_update(n, x, z, mass, kind, t, dt, 0.5_dp * s%wm_stroke * a, &
-                             0.5_dp * s%wm_stroke * adot, s)
+      call paddle_target(s, t, xs, us)
+      call absorption_update(n, x, z, mass, kind, t, dt, xs, us, s)
       absorb(1:4) = [s%wm_xc, s%wm_uc, s%wm_tc, s%wm_mean]
     end subroutine absorption_step
 

@@ -9,9 +9,14 @@
 ! cancels its reflection. G = omega / (H/S)(omega) is the linear gain at the design frequency
 ! (H/S: Biesel's transfer function of the paddle, computed in Python); in shallow water it
 ! tends to Schaffer & Klopman's sqrt(g/h). <.> is a first-order low-pass of time scale
-! tau (the drift correction: a bias of the measurement would otherwise walk the paddle away).
+! tau (the drift correction: a bias of the measurement would otherwise walk the paddle away),
+! and, ours, a restoring term -X_c/tau that brings the paddle's mean position back to its
+! origin (a slow rise of the mean level at the paddle, e.g. the wave field's set-down or the
+! start of a paddle without ramp, otherwise moves the paddle by G tau per metre of rise):
+!   U_c = -G (eta_m - eta_T - <eta_m - eta_T>) - X_c / tau.
 ! The correction displacement X_c = int U_c dt is applied as the paddle's own mode shape
-! (rigid translation for a piston, rotation about the hinge for a flap).
+! (rigid translation for a piston, rotation about the hinge for a flap, the flap's linear
+! profile (z - z_h)/(z_swl - z_h) added to SPHysics' piston-flap, pivot z_h below the bed).
 !
 ! eta_m: depth of fluid in front of the face, d(t) = sum_fluid m_i w(xi_i) / rho0, with the
 ! normalised triangular weight w(xi) = 2 (L - xi) / L^2 on 0 <= xi <= L, xi = x_i - x_face(z_i)
@@ -19,7 +24,7 @@
 ! where particles enter or leave the window), minus its value d_0 at t = 0.
 module sph_wave_absorption
   use pywrap_kinds, only: dp
-  use sph_types, only: sph_settings, KIND_FLUID, WM_FLAP
+  use sph_types, only: sph_settings, KIND_FLUID, WM_FLAP, WM_PISTON_FLAP
   implicit none
   private
   public :: paddle_face_depth, absorption_update, absorption_correction
@@ -40,7 +45,8 @@ contains
   end subroutine absorption_correction
 
   ! Weighted fluid depth in front of the paddle face (header), the face displaced by xs at
-  ! the still-water level and by xs (z - z_h)/(z_swl - z_h) at height z for a flap.
+  ! the still-water level and by xs (z - z_h)/(z_swl - z_h) at height z for a flap or the
+  ! piston-flap.
   function paddle_face_depth(n, x, z, mass, kind, s, xs) result(depth)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), mass(n), xs
@@ -51,7 +57,7 @@ contains
     depth = 0.0_dp
     do i = 1, n
       if (kind(i) /= KIND_FLUID) cycle
-      if (s%wm_kind == WM_FLAP) then
+      if (s%wm_kind == WM_FLAP .or. s%wm_kind == WM_PISTON_FLAP) then
         xf = s%wm_hinge_x + xs * (z(i) - s%wm_hinge_z) / (s%z_swl - s%wm_hinge_z)
       else
         xf = s%wm_hinge_x + xs
@@ -75,7 +81,7 @@ contains
     eta_r = paddle_face_depth(n, x, z, mass, kind, s, xs_target + xc) - s%wm_depth0 - &
             us_target / s%wm_absorb_gain
     s%wm_mean = s%wm_mean + min(dt / s%wm_absorb_tau, 1.0_dp) * (eta_r - s%wm_mean)
-    uc_new = -s%wm_absorb_gain * (eta_r - s%wm_mean)
+    uc_new = -s%wm_absorb_gain * (eta_r - s%wm_mean) - xc / s%wm_absorb_tau
     s%wm_xc = xc
     s%wm_uc = uc_new
     s%wm_tc = t

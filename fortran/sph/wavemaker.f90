@@ -10,13 +10,16 @@
 ! w fixed, no ramp; the particles start at full forward extension (t = 0). The wall normal
 ! is that of the line through the particles, n = (1, -A)/sqrt(1 + A^2),
 ! A = (S/2) cos(omega t)/(z_p - z_h) (SPHysics recomputes it from the neighbour particles).
+! Active absorption (wave_absorption.f90) adds its correction X_c, U_c at the still-water level
+! z_s in the paddle's own mode shape: x_c(z) = X_c (z - z_h)/(z_s - z_h) for both flaps, a rigid
+! shift for the piston.
 module sph_wavemaker
   use pywrap_kinds, only: dp
   use sph_types, only: sph_settings, KIND_MOVING, WM_NONE, WM_PISTON, WM_FLAP, WM_PISTON_FLAP
   use sph_wave_absorption, only: absorption_correction
   implicit none
   private
-  public :: paddle_motion, paddle_signal
+  public :: paddle_motion, paddle_signal, paddle_target
 
   real(dp), parameter :: pi = 3.14159265358979323846_dp
 
@@ -39,29 +42,50 @@ contains
     adot = rdot * sin(ph) + r * s%wm_omega * cos(ph)
   end subroutine paddle_signal
 
+  ! Target displacement and velocity of the paddle at the still-water level z_s at time t,
+  ! from its rest line (the absorber's reference, wave_absorption.f90); for the piston-flap
+  ! (S/2) f(z_s) cos(omega t) with f of the header.
+  pure subroutine paddle_target(s, t, xs, us)
+    type(sph_settings), intent(in) :: s
+    real(dp), intent(in) :: t
+    real(dp), intent(out) :: xs, us
+    real(dp) :: a, adot, half
+    if (s%wm_kind == WM_PISTON_FLAP) then
+      half = 0.5_dp * s%wm_stroke * (s%z_swl - s%wm_hinge_z) / (s%wm_paddle_z - s%wm_hinge_z)
+      xs = half * cos(s%wm_omega * t)
+      us = -s%wm_omega * half * sin(s%wm_omega * t)
+    else
+      call paddle_signal(s, t, a, adot)
+      xs = 0.5_dp * s%wm_stroke * a
+      us = 0.5_dp * s%wm_stroke * adot
+    end if
+  end subroutine paddle_target
+
   ! Positions, velocities and wall normals of the paddle particles at time t.
   subroutine paddle_motion(n, kind, xr, zr, nxr, nzr, s, t, x, z, u, w, nxb, nzb)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: xr(n), zr(n), nxr(n), nzr(n), t
     type(sph_settings), intent(in) :: s
     real(dp), intent(inout) :: x(n), z(n), u(n), w(n), nxb(n), nzb(n)
-    real(dp) :: a, adot, th, thdot, ct, st, dx0, dz0, theta0, half, arm, f, slope, xc, uc
+    real(dp) :: a, adot, th, thdot, ct, st, dx0, dz0, theta0, half, arm, f, slope, xc, uc, g
     integer :: i
     if (s%wm_kind == WM_NONE) return
+    call absorption_correction(s, t, xc, uc)   ! active absorption (wave_absorption.f90)
     if (s%wm_kind == WM_PISTON_FLAP) then
       half = 0.5_dp * s%wm_stroke
       arm = s%wm_paddle_z - s%wm_hinge_z
       ct = cos(s%wm_omega * t)
       st = sin(s%wm_omega * t)
-      slope = half * ct / arm
+      slope = half * ct / arm + xc / (s%z_swl - s%wm_hinge_z)
       do i = 1, n
         if (kind(i) /= KIND_MOVING) cycle
         f = 1.0_dp + (zr(i) - s%wm_paddle_z) / arm
+        g = (zr(i) - s%wm_hinge_z) / (s%z_swl - s%wm_hinge_z)   ! absorber's mode shape
         ! xr is the full forward extension X_c + f S/2 (for the layers of a dynamic paddle,
         ! shifted behind it), so x = X_c + f (S/2) cos(omega t) on the paddle line
-        x(i) = xr(i) + f * half * (ct - 1.0_dp)
+        x(i) = xr(i) + f * half * (ct - 1.0_dp) + g * xc
         z(i) = zr(i)
-        u(i) = -s%wm_omega * f * half * st
+        u(i) = -s%wm_omega * f * half * st + g * uc
         w(i) = 0.0_dp
         nxb(i) = sign(1.0_dp, nxr(i)) / sqrt(1.0_dp + slope**2)
         nzb(i) = -sign(1.0_dp, nxr(i)) * slope / sqrt(1.0_dp + slope**2)
@@ -69,7 +93,6 @@ contains
       return
     end if
     call paddle_signal(s, t, a, adot)
-    call absorption_correction(s, t, xc, uc)   ! active absorption (wave_absorption.f90)
     select case (s%wm_kind)
     case (WM_PISTON)
       do i = 1, n
