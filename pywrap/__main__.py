@@ -241,14 +241,15 @@ def cmd_run_sph(args: argparse.Namespace) -> int:
     pio.check_name(out)
     overrides = cases.parse_overrides(args.set, "sph")
     case = cases.find_case(args.case)
-    nml = sph.load_namelist(case.folder, overrides)  # bad input refused before the folder
+    # the case's sph.nml, or sph.<variant>.nml of <case>@<variant> (cases.Case.namelist_path)
+    nml = sph.load_namelist(case.namelist_path("sph"), overrides)  # bad input refused first
     if args.t_end is not None:
         nml["output"]["t_end"] = args.t_end
     _size_note(limits.size_sph(nml), args.force)
     pio.prepare_output(out, "sph", args.overwrite)
     with hold(out):  # another run of this folder is refused from here on
         pio.prepare_output(out, "sph", args.overwrite)  # again, now that the folder is ours
-        sph.run(case.folder, overrides, args.t_end, out, None,
+        sph.run(case.namelist_path("sph"), overrides, args.t_end, out, None,
                 checkpoint_every=args.checkpoint_every)
     print(f"sph: wrote {out / 'sph.nc'}")
     return 0
@@ -348,7 +349,7 @@ def cmd_run_both(args: argparse.Namespace) -> int:
     t_end = args.t_end
     if sph is not None:
         # refuse a bad SPH half (namelist, times) before running either model
-        nml = sph.load_namelist(case.folder, sph_overrides)
+        nml = sph.load_namelist(case.namelist_path("sph"), sph_overrides)
         t_end = float(args.t_end if args.t_end is not None else nml["output"]["t_end"])
         if args.t_end is not None:
             nml["output"]["t_end"] = t_end
@@ -416,8 +417,8 @@ def cmd_run_both(args: argparse.Namespace) -> int:
 
             steps = {
                 "boussinesq": bous_step,
-                "sph": lambda: sph.run(case.folder, sph_overrides, args.t_end, out,
-                                       job.callback("sph"), run_folder=folder),
+                "sph": lambda: sph.run(case.namelist_path("sph"), sph_overrides, args.t_end,
+                                       out, job.callback("sph"), run_folder=folder),
             }
             steps = {m: steps[m] for m in models}
             if sph is None:
