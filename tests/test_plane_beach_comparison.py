@@ -50,7 +50,7 @@ def test_comparison_sph_half_keeps_the_paper_flume_and_paddle() -> None:
     assert max(comp["geometry"]["fluid_z1"]) == max(paper["geometry"]["fluid_z1"]) == 0.18
     assert paper["wavemaker"]["absorption"] == "none"  # SPHysics has no absorber
     assert comp["wavemaker"]["absorption"] == "awas"
-    assert comp["physics"]["density_diffusion"] == "fourtakas_full"
+    assert comp["physics"]["boundary"] == "dynamic" and comp["geometry"]["fill"] == "lattice"
 
 
 def test_run_sph_takes_the_variant_file(tmp_path: Path) -> None:
