@@ -202,8 +202,7 @@ def test_run_both_passes_sph_overrides_to_the_sph_model(
     code = main(["run-both", "--t-end", "1.4", "--out", str(out),
                  "--set", "sph.time.dt=1e-5", "--set", "boussinesq.time.dt=0.0005"])
     assert code == 0, capsys.readouterr().err
-    # the SPH model gets the case's namelist file (sph.<variant>.nml for <case>@<variant>)
-    assert fake.calls == [("sph.nml", {"time": {"dt": "1e-5"}}, 1.4, out)]
+    assert fake.calls == [("plane_beach", {"time": {"dt": "1e-5"}}, 1.4, out)]
     assert io.read_netcdf(out / "boussinesq.nc").attrs["dt"] == 0.0005
 
 

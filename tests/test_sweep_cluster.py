@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pywrap.runfolder import read_status
+from pywrap.runtime.runfolder import read_status
 from pywrap.sweep import members, results
 
 pytestmark = pytest.mark.slow

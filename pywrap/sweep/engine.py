@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import CaseError
-from ..runfolder import read_status
+from ..runtime.runfolder import read_status
 from . import members as mb
 from .design import NAME as DESIGN_NAME
 from .design import Design, Member

@@ -6,7 +6,7 @@ Two contracts tie the sweep to the rest of pywrap, each in one place here:
   ``run-boussinesq``, ``run-sph`` and ``run-both`` make before they run;
 - ``command`` and ``folder_state`` use only the command line (``python -m pywrap
   run-<model> CASE --out DIR --set ... --t-end S``, ``resume DIR``) and the run folder's
-  status file (``pywrap.runfolder.read_status``).
+  status file (``pywrap.runtime.runfolder.read_status``).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .. import cases, limits, registry
 from ..errors import CaseError
-from ..runfolder import process_state, read_status
+from ..runtime.runfolder import process_state, read_status
 from .design import Design, Member
 
 MEMBERS = "members"

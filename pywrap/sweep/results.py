@@ -71,7 +71,7 @@ def _window(t: np.ndarray, period: float | None) -> tuple[np.ndarray, int]:
 
 def _height(t: np.ndarray, eta: np.ndarray, period: float, n: int) -> np.ndarray:
     """Mean over the n periods before t[-1] of (max - min); time is the first axis."""
-    from ..compare import wave_height
+    from ..analysis.compare import wave_height
 
     keep = t >= t[-1] - n * period - 1e-9
     return wave_height(t[keep], eta[keep], period)
