@@ -1,6 +1,7 @@
 """Command line: ``python -m pywrap {cases,run-<model>,run-both,resume,status,compare,plot,
-export-vtk,animate} ...``: argument parsing only; the commands are pywrap.pipeline's and
-the models (one ``run-<model>`` command each) pywrap.registry's."""
+export-vtk,animate,sweep,plot-sweep} ...``: argument parsing only; the commands are
+pywrap.pipeline's (sweep's: pywrap.sweep.cli) and the models (one ``run-<model>`` command
+each) pywrap.registry's."""
 
 from __future__ import annotations
 

@@ -17,6 +17,7 @@ import time
 from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 from . import __version__, cases, limits, registry
@@ -242,7 +243,10 @@ def _on_sph_clock(ds: Any, out: Path) -> Any:
     return ds
 
 
-def cmd_run_both(args: argparse.Namespace) -> int:
+def plan_run_both(args: argparse.Namespace) -> SimpleNamespace:
+    """Everything run-both checks before it runs: both namelists loaded and validated,
+    the times, the sizes and the matched source (CaseError naming the parameter).
+    The sweep validates its run-both members through this function."""
     out = Path(args.out) if args.out else _default_out(args.case)
     pio.check_name(out)
     per_model = cases.split_overrides(args.set, PAIR)
@@ -289,6 +293,19 @@ def cmd_run_both(args: argparse.Namespace) -> int:
             raise CaseError(f"--match record calibrates on the SPH record before the beach's "
                             f"reflection returns: allowed --t-end >= {t_need:.3g} s "
                             "(or --match theory)")
+    return SimpleNamespace(out=out, case=case, sph=sph, bous=bous, sph_overrides=sph_overrides,
+                           bous_overrides=bous_overrides, base_overrides=base_overrides,
+                           nml=nml, bous_nml=bous_nml, t_end=t_end, bous_t_end=bous_t_end,
+                           match=match, record=record)
+
+
+def cmd_run_both(args: argparse.Namespace) -> int:
+    p = plan_run_both(args)
+    out, case, sph, bous, t_end, match, record = (p.out, p.case, p.sph, p.bous, p.t_end,
+                                                  p.match, p.record)
+    sph_overrides, bous_overrides, base_overrides = (p.sph_overrides, p.bous_overrides,
+                                                     p.base_overrides)
+    nml, bous_nml, bous_t_end = p.nml, p.bous_nml, p.bous_t_end
     models = [SOURCE] + ([PADDLE] if sph is not None else [])
     if record:
         models = [PADDLE, SOURCE]  # the source is set from the paddle model's record

@@ -84,6 +84,19 @@ def test_sph_members_validated_too(model: str, vary: str, fixed: list[str]) -> N
                               "allowed range (0, 10] m")
 
 
+def test_run_both_members_get_run_both_checks() -> None:
+    """A run-both member is checked as run-both checks itself, not only namelist by
+    namelist: a Boussinesq source period of 1.0 s is a valid namelist, but run-both's
+    matched source needs the SPH paddle's period (plane_beach: T = 1.4 s), so the member is
+    refused before any member runs."""
+    with pytest.raises(CaseError) as exc:
+        sweep.plan("plane_beach", ["boussinesq.wavemaker.period=1.4,1.0"], model="both",
+                   overrides=["sph.domain.dx=0.02", "sph.domain.h=0.026"], t_end=2.0)
+    text = str(exc.value)
+    assert text.startswith("member 001 (boussinesq.wavemaker.period=1.0): matching: ")
+    assert "allowed: the same period" in text and len(text.splitlines()) == 1
+
+
 def test_a_folder_of_another_design_is_refused(tmp_path: Path,
                                                capsys: pytest.CaptureFixture) -> None:
     out = tmp_path / "sweep"

@@ -11,6 +11,8 @@ Two contracts tie the sweep to the rest of pywrap, each in one place here:
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import sys
 from collections.abc import Sequence
@@ -30,24 +32,34 @@ def validate(design: Design, member: Member) -> None:
     """Refuse, before anything runs, a member whose namelist(s) a run would refuse:
     CaseError of one line naming the member, the key and its allowed range.
 
-    Each model's namelist goes through its registry entry: the model's ``load_case`` (the
-    checks its run command makes) and its size estimate (pywrap.limits)."""
+    A one-model member goes through its registry entry (the model's ``load_case`` and
+    size estimate, as ``run-<model>`` checks them); a run-both member through
+    pywrap.pipeline.plan_run_both, run-both's own checks (both namelists, the times against
+    the wave period, the matched source), on the member's command line."""
     overrides = [*design.fixed, *member.overrides]
     try:
+        if design.model == "both":
+            _plan_both(design, member)
+            return
         case = cases.find_case(design.case)
-        names = registry.PAIR if design.model == "both" else (design.model,)
-        per_model = (cases.split_overrides(overrides, registry.PAIR)
-                     if design.model == "both" else {design.model: overrides})
-        for name in names:
-            if not case.has_model(name):
-                if design.model == "both" and name == registry.PADDLE:
-                    continue  # run-both runs such a case with the other model alone
-                raise CaseError(f"case {case.name!r} has no {name} namelist")
-            entry = registry.get(name)
-            _, nml = entry.require().load_case(case, per_model.get(name, []), design.t_end)
-            limits.check_size(entry.size(nml), False)
+        if not case.has_model(design.model):
+            raise CaseError(f"case {case.name!r} has no {design.model} namelist")
+        entry = registry.get(design.model)
+        _, nml = entry.require().load_case(case, overrides, design.t_end)
+        limits.check_size(entry.size(nml), False)
     except CaseError as exc:
         raise CaseError(f"{member.label()}: {' '.join(str(exc).split())}") from None
+
+
+def _plan_both(design: Design, member: Member) -> None:
+    """run-both's checks on the member's own command line, its notes kept quiet."""
+    from .. import pipeline
+    from ..__main__ import build_parser
+
+    argv = command(design, member, "unused", "run")[3:]  # after python -m pywrap
+    args = build_parser().parse_args(argv)
+    with contextlib.redirect_stdout(io.StringIO()):
+        pipeline.plan_run_both(args)
 
 
 def validate_all(design: Design, members: Sequence[Member]) -> None:
