@@ -11,6 +11,7 @@ module boussinesq_api
   use bous_vertical, only: sigma_velocity_profile
   use bous_model, only: model_t, make_model
   use bous_abm, only: advance_model
+  use bous_options
   implicit none
 contains
 
@@ -78,28 +79,32 @@ contains
     call sigma_velocity_profile(n, nsig, dx, h, eta, u, beta, sigma, usig)
   end subroutine velocity_profile
 
-  ! Advance the model state from t to t_stop with fixed dt (see abm.f90).
-  subroutine advance(n, dx, h, eta, u, ehist, fhist, nhist, brk, t0brk, nu, wet, t, &
-                     nstep, t_stop, dt, g, beta, nonlinear, bc_left, bc_right, &
-                     src_shape, src_omega, src_ramp, damping, cf, breaking, delta_b, &
-                     eta_t_i, eta_t_f, tstar, wetdry, h_dry, h_disp, swash_visc, froude_cap, &
-                     filter_every, tol, max_iter, iter_total, iter_max, ierr, errmsg)
+  ! Advance the model state from t to t_stop with fixed dt (see abm.f90); the settings come
+  ! in iopt(7) and ropt(16), slots named in options.f90 (pywrap/models/boussinesq/options.py).
+  subroutine advance(n, h, eta, u, ehist, fhist, nhist, brk, t0brk, nu, wet, t, nstep, &
+                     t_stop, src_shape, damping, iopt, ropt, iter_total, iter_max, ierr, errmsg)
     integer, intent(in) :: n
-    real(dp), intent(in) :: dx, h(n), t_stop, dt, g, beta
+    real(dp), intent(in) :: h(n), t_stop
     real(dp), intent(inout) :: eta(n), u(n), ehist(n, 3), fhist(n, 3)
     integer, intent(inout) :: nhist, brk(n), wet(n), nstep, iter_total, iter_max
     real(dp), intent(inout) :: t0brk(n), nu(n), t
-    integer, intent(in) :: nonlinear, bc_left, bc_right, breaking, wetdry, filter_every, &
-                           max_iter
-    real(dp), intent(in) :: src_shape(n), src_omega, src_ramp, damping(n), cf, delta_b, &
-                            eta_t_i, eta_t_f, tstar, h_dry, h_disp, swash_visc, froude_cap, &
-                            tol
+    real(dp), intent(in) :: src_shape(n), damping(n)
+    integer, intent(in) :: iopt(7)
+    real(dp), intent(in) :: ropt(16)
     integer, intent(out) :: ierr
     character(len=256), intent(out) :: errmsg
     type(model_t) :: m
-    m = make_model(n, dx, dt, g, beta, nonlinear, bc_left, bc_right, src_omega, src_ramp, &
-                   cf, breaking, delta_b, eta_t_i, eta_t_f, tstar, wetdry, h_dry, h_disp, &
-                   swash_visc, froude_cap, filter_every, tol, max_iter)
+    m = make_model(n, dx=ropt(ROPT_DX), dt=ropt(ROPT_DT), g=ropt(ROPT_G), &
+                   beta=ropt(ROPT_BETA), nonlinear=iopt(IOPT_NONLINEAR), &
+                   bc_left=iopt(IOPT_BC_LEFT), bc_right=iopt(IOPT_BC_RIGHT), &
+                   src_omega=ropt(ROPT_SRC_OMEGA), src_ramp=ropt(ROPT_SRC_RAMP), &
+                   cf=ropt(ROPT_CF), breaking=iopt(IOPT_BREAKING), &
+                   delta_b=ropt(ROPT_DELTA_B), eta_t_i=ropt(ROPT_ETA_T_I), &
+                   eta_t_f=ropt(ROPT_ETA_T_F), tstar=ropt(ROPT_TSTAR), &
+                   wetdry=iopt(IOPT_WETDRY), h_dry=ropt(ROPT_H_DRY), &
+                   h_disp=ropt(ROPT_H_DISP), swash_visc=ropt(ROPT_SWASH_VISC), &
+                   froude_cap=ropt(ROPT_FROUDE_CAP), filter_every=iopt(IOPT_FILTER_EVERY), &
+                   tol=ropt(ROPT_TOL), max_iter=iopt(IOPT_MAX_ITER))
     call advance_model(m, h, src_shape, damping, eta, u, ehist, fhist, nhist, brk, &
                        t0brk, nu, wet, t, nstep, t_stop, iter_total, iter_max, ierr, errmsg)
   end subroutine advance

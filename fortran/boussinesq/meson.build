@@ -9,6 +9,7 @@ bous_sources = files(
   'filter.f90',
   'friction.f90',
   'model.f90',
+  'options.f90',
   'shoreline.f90',
   'solitary_wave.f90',
   'source_wavemaker.f90',

@@ -29,6 +29,7 @@ from ...runtime import model as runtime
 from ...runtime.model import ProgressArg
 from ...runtime.runfolder import RunFolder, holding
 from . import config as bc
+from . import options
 
 MODEL = bc.MODEL
 # progress(t, t_end, nstep) is called after every call of the Fortran stepper
@@ -170,30 +171,38 @@ def initial_state(setup: Setup) -> State:
 def advance_arguments(setup: Setup, state: State, t_stop: float) -> dict[str, Any]:
     """The arguments of the Fortran stepper (fortran/boussinesq/api.f90, advance) by the
     names of its dummy arguments, so that none is given in the wrong place (f2py refuses an
-    unknown name; tests/test_fortran_options.py checks them against api.f90)."""
-    nml = setup.nml
-    p, br, sh = nml["physics"], nml["breaking"], nml["shoreline"]
-    bnd, tm = nml["boundaries"], nml["time"]
+    unknown name; tests/test_fortran_options.py checks them against api.f90); the settings
+    go in iopt and ropt by the slot names of pywrap.models.boussinesq.options."""
+    iopt, ropt = pack_options(setup)
     return {
         # the state, advanced in place
         "eta": state.eta, "u": state.u, "ehist": state.ehist, "fhist": state.fhist,
         "nhist": state.nhist, "brk": state.brk, "t0brk": state.t0brk, "nu": state.nu,
         "wet": state.wet, "t": state.t, "nstep": state.nstep,
         "iter_total": state.iter_total, "iter_max": state.iter_max,
-        # grid, forcing and the stop
-        "dx": setup.dx, "h": setup.depth, "t_stop": t_stop, "dt": setup.dt,
-        "src_shape": setup.src_shape, "src_omega": setup.src_omega,
-        "src_ramp": setup.src_ramp, "damping": setup.damping,
-        # the settings
-        "g": p["g"], "beta": p["beta"], "nonlinear": int(p["nonlinear"]),
-        "bc_left": int(bnd["left"] == "wall"), "bc_right": int(bnd["right"] == "wall"),
-        "cf": p["cf"], "breaking": int(br["enabled"]), "delta_b": br["delta_b"],
-        "eta_t_i": br["eta_t_initial"], "eta_t_f": br["eta_t_final"], "tstar": br["t_star"],
-        "wetdry": int(sh["enabled"]), "h_dry": sh["h_dry"],
-        "h_disp": setup.info["h_dispersion"], "swash_visc": sh["swash_viscosity"],
-        "froude_cap": sh["froude_cap"], "filter_every": nml["filter"]["every"],
-        "tol": tm["tol"], "max_iter": tm["max_iter"],
+        # bed, forcing, the stop and the settings
+        "h": setup.depth, "src_shape": setup.src_shape, "damping": setup.damping,
+        "t_stop": t_stop, "iopt": iopt, "ropt": ropt,
     }
+
+
+def pack_options(setup: Setup) -> tuple[np.ndarray, np.ndarray]:
+    """The stepper's iopt and ropt (pywrap.models.boussinesq.options) from the setup."""
+    nml = setup.nml
+    p, br, sh = nml["physics"], nml["breaking"], nml["shoreline"]
+    bnd, tm = nml["boundaries"], nml["time"]
+    return options.pack(
+        {"nonlinear": int(p["nonlinear"]), "bc_left": int(bnd["left"] == "wall"),
+         "bc_right": int(bnd["right"] == "wall"), "breaking": int(br["enabled"]),
+         "wetdry": int(sh["enabled"]), "filter_every": nml["filter"]["every"],
+         "max_iter": tm["max_iter"]},
+        {"dx": setup.dx, "dt": setup.dt, "g": p["g"], "beta": p["beta"],
+         "src_omega": setup.src_omega, "src_ramp": setup.src_ramp, "cf": p["cf"],
+         "delta_b": br["delta_b"], "eta_t_i": br["eta_t_initial"],
+         "eta_t_f": br["eta_t_final"], "tstar": br["t_star"], "h_dry": sh["h_dry"],
+         "h_disp": setup.info["h_dispersion"], "swash_visc": sh["swash_viscosity"],
+         "froude_cap": sh["froude_cap"], "tol": tm["tol"]},
+    )
 
 
 def advance(setup: Setup, state: State, t_stop: float) -> None:

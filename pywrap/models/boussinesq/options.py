@@ -1,0 +1,54 @@
+"""The slots of the Boussinesq stepper's option arrays, ``iopt`` (integers) and ``ropt``
+(reals) of fortran/boussinesq/api.f90 (``advance``), by the name of the ``make_model``
+argument each one fills (fortran/boussinesq/model.f90); slot = position + 1.
+
+This is the one table: fortran/boussinesq/options.f90 (named constants ``IOPT_<NAME>``,
+``ROPT_<NAME>``, ``NIOPT``, ``NROPT``) is generated from it by
+``python tools/bous_options.py``, pywrap.boussinesq packs the arrays by these names, and
+tests/test_boussinesq_options.py checks that the Fortran module, the unpacking and api.f90's
+array sizes agree with it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+IOPT = (
+    "nonlinear", "bc_left", "bc_right", "breaking", "wetdry", "filter_every", "max_iter",
+)
+ROPT = (
+    "dx", "dt", "g", "beta", "src_omega", "src_ramp", "cf", "delta_b", "eta_t_i", "eta_t_f",
+    "tstar", "h_dry", "h_disp", "swash_visc", "froude_cap", "tol",
+)
+
+
+def pack(ints: Mapping[str, int], reals: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """iopt and ropt from values by name (every slot given once, no other name)."""
+    for table, values, kind in ((IOPT, ints, "iopt"), (ROPT, reals, "ropt")):
+        if set(values) != set(table):
+            extra, missing = set(values) - set(table), set(table) - set(values)
+            raise ValueError(f"boussinesq {kind}: unknown {sorted(extra)}, "
+                             f"missing {sorted(missing)}")
+    return (np.array([ints[k] for k in IOPT], dtype=np.int32),
+            np.array([reals[k] for k in ROPT], dtype=np.float64))
+
+
+def fortran_module() -> str:
+    """The text of fortran/boussinesq/options.f90."""
+    lines = [
+        "! Slots of the Boussinesq option arrays iopt and ropt (api.f90), by the make_model",
+        "! argument each fills. Generated from pywrap/models/boussinesq/options.py by",
+        "! tools/bous_options.py: edit the table there, then regenerate",
+        "! (tests/test_boussinesq_options.py checks they agree).",
+        "module bous_options",
+        "  implicit none",
+        "  private",
+        f"  integer, parameter, public :: NIOPT = {len(IOPT)}, NROPT = {len(ROPT)}",
+    ]
+    for prefix, table in (("IOPT", IOPT), ("ROPT", ROPT)):
+        for i, name in enumerate(table, start=1):
+            lines.append(f"  integer, parameter, public :: {prefix}_{name.upper()} = {i}")
+    lines.append("end module bous_options")
+    return "\n".join(lines) + "\n"
