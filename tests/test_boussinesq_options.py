@@ -24,7 +24,7 @@ def _api_advance() -> str:
 
 def test_the_fortran_module_is_the_one_generated_from_the_table() -> None:
     assert (FORTRAN / "options.f90").read_text() == options.fortran_module(), \
-        "regenerate it: python tools/bous_options.py"
+        "regenerate it: python tools/fortran_options.py"
 
 
 def test_make_model_gets_each_argument_from_its_named_slot() -> None:

@@ -19,7 +19,7 @@ BOUS_API = FORTRAN.parent / "boussinesq" / "api.f90"
 
 def test_the_fortran_module_is_the_one_generated_from_the_table() -> None:
     assert (FORTRAN / "options.f90").read_text() == options.fortran_module(), \
-        "regenerate it: python tools/sph_options.py"
+        "regenerate it: python tools/fortran_options.py"
 
 
 def test_unpack_settings_fills_each_component_from_its_named_slot() -> None:

@@ -1,6 +1,6 @@
 ! Slots of the Boussinesq option arrays iopt and ropt (api.f90), by the make_model
 ! argument each fills. Generated from pywrap/models/boussinesq/options.py by
-! tools/bous_options.py: edit the table there, then regenerate
+! tools/fortran_options.py: edit the table there, then regenerate
 ! (tests/test_boussinesq_options.py checks they agree).
 module bous_options
   implicit none

@@ -1,5 +1,5 @@
 ! Slots of the SPH option arrays iopt and ropt (api.f90), by the sph_settings component
-! each fills. Generated from pywrap/models/sph/options.py by tools/sph_options.py: edit
+! each fills. Generated from pywrap/models/sph/options.py by tools/fortran_options.py: edit
 ! the table there, then regenerate (tests/test_fortran_options.py checks they agree).
 module sph_options
   implicit none

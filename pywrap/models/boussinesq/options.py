@@ -4,7 +4,7 @@ argument each one fills (fortran/boussinesq/model.f90); slot = position + 1.
 
 This is the one table: fortran/boussinesq/options.f90 (named constants ``IOPT_<NAME>``,
 ``ROPT_<NAME>``, ``NIOPT``, ``NROPT``) is generated from it by
-``python tools/bous_options.py``, pywrap.boussinesq packs the arrays by these names, and
+``python tools/fortran_options.py``, pywrap.boussinesq packs the arrays by these names, and
 tests/test_boussinesq_options.py checks that the Fortran module, the unpacking and api.f90's
 array sizes agree with it.
 """
@@ -14,6 +14,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
+
+from .. import option_table
 
 IOPT = (
     "nonlinear", "bc_left", "bc_right", "breaking", "wetdry", "filter_every", "max_iter",
@@ -26,29 +28,17 @@ ROPT = (
 
 def pack(ints: Mapping[str, int], reals: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """iopt and ropt from values by name (every slot given once, no other name)."""
-    for table, values, kind in ((IOPT, ints, "iopt"), (ROPT, reals, "ropt")):
-        if set(values) != set(table):
-            extra, missing = set(values) - set(table), set(table) - set(values)
-            raise ValueError(f"boussinesq {kind}: unknown {sorted(extra)}, "
-                             f"missing {sorted(missing)}")
-    return (np.array([ints[k] for k in IOPT], dtype=np.int32),
-            np.array([reals[k] for k in ROPT], dtype=np.float64))
+    return option_table.pack("boussinesq", IOPT, ROPT, ints, reals)
+
+
+HEADER = (
+    "Slots of the Boussinesq option arrays iopt and ropt (api.f90), by the make_model",
+    "argument each fills. Generated from pywrap/models/boussinesq/options.py by",
+    "tools/fortran_options.py: edit the table there, then regenerate",
+    "(tests/test_boussinesq_options.py checks they agree).",
+)
 
 
 def fortran_module() -> str:
     """The text of fortran/boussinesq/options.f90."""
-    lines = [
-        "! Slots of the Boussinesq option arrays iopt and ropt (api.f90), by the make_model",
-        "! argument each fills. Generated from pywrap/models/boussinesq/options.py by",
-        "! tools/bous_options.py: edit the table there, then regenerate",
-        "! (tests/test_boussinesq_options.py checks they agree).",
-        "module bous_options",
-        "  implicit none",
-        "  private",
-        f"  integer, parameter, public :: NIOPT = {len(IOPT)}, NROPT = {len(ROPT)}",
-    ]
-    for prefix, table in (("IOPT", IOPT), ("ROPT", ROPT)):
-        for i, name in enumerate(table, start=1):
-            lines.append(f"  integer, parameter, public :: {prefix}_{name.upper()} = {i}")
-    lines.append("end module bous_options")
-    return "\n".join(lines) + "\n"
+    return option_table.fortran_module("bous_options", HEADER, IOPT, ROPT)

@@ -3,7 +3,7 @@ fortran/sph/api.f90, by the name of the ``sph_settings`` component each one fill
 (fortran/sph/types.f90, ``unpack_settings``); slot = position + 1.
 
 This is the one table: fortran/sph/options.f90 (named constants ``IOPT_<NAME>``,
-``ROPT_<NAME>``, ``NIOPT``, ``NROPT``) is generated from it by ``python tools/sph_options.py``,
+``ROPT_<NAME>``, ``NIOPT``, ``NROPT``) is generated from it by ``python tools/fortran_options.py``,
 pywrap.sph packs the arrays by these names, and tests/test_fortran_options.py checks that the
 Fortran module, the unpacking and api.f90's array sizes agree with it.
 """
@@ -13,6 +13,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
+
+from .. import option_table
 
 IOPT = (
     "kernel", "boundary", "integrator", "search", "sps", "filter_every", "verlet_every",
@@ -30,27 +32,16 @@ ROPT = (
 
 def pack(ints: Mapping[str, int], reals: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """iopt and ropt from values by name (every slot given once, no other name)."""
-    for table, values, kind in ((IOPT, ints, "iopt"), (ROPT, reals, "ropt")):
-        if set(values) != set(table):
-            extra, missing = set(values) - set(table), set(table) - set(values)
-            raise ValueError(f"sph {kind}: unknown {sorted(extra)}, missing {sorted(missing)}")
-    return (np.array([ints[k] for k in IOPT], dtype=np.int32),
-            np.array([reals[k] for k in ROPT], dtype=np.float64))
+    return option_table.pack("sph", IOPT, ROPT, ints, reals)
+
+
+HEADER = (
+    "Slots of the SPH option arrays iopt and ropt (api.f90), by the sph_settings component",
+    "each fills. Generated from pywrap/models/sph/options.py by tools/fortran_options.py: edit",
+    "the table there, then regenerate (tests/test_fortran_options.py checks they agree).",
+)
 
 
 def fortran_module() -> str:
     """The text of fortran/sph/options.f90."""
-    lines = [
-        "! Slots of the SPH option arrays iopt and ropt (api.f90), by the sph_settings component",
-        "! each fills. Generated from pywrap/models/sph/options.py by tools/sph_options.py: edit",
-        "! the table there, then regenerate (tests/test_fortran_options.py checks they agree).",
-        "module sph_options",
-        "  implicit none",
-        "  private",
-        f"  integer, parameter, public :: NIOPT = {len(IOPT)}, NROPT = {len(ROPT)}",
-    ]
-    for prefix, table in (("IOPT", IOPT), ("ROPT", ROPT)):
-        for i, name in enumerate(table, start=1):
-            lines.append(f"  integer, parameter, public :: {prefix}_{name.upper()} = {i}")
-    lines.append("end module sph_options")
-    return "\n".join(lines) + "\n"
+    return option_table.fortran_module("sph_options", HEADER, IOPT, ROPT)
