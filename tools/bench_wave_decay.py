@@ -87,6 +87,17 @@ def heights(t: np.ndarray, eta: np.ndarray, window: tuple[float, float]) -> tupl
     return np.array(hs), np.array(means)
 
 
+def decay(x: np.ndarray, t: np.ndarray, eta: np.ndarray, window: tuple[float, float],
+          wavelength: float) -> dict[str, Any]:
+    """Heights, mean levels and the exponential decay H = H0 exp(-kappa x) of one run's
+    gauge records eta (gauge, time) at x: kappa, the loss over one and two wavelengths."""
+    hs, means = heights(t, eta, window)
+    kappa = -np.polyfit(x - x[0], np.log(hs), 1)[0]
+    return {"h": hs, "mean": means, "kappa": kappa,
+            "loss1": 1.0 - math.exp(-kappa * wavelength),
+            "loss2": 1.0 - math.exp(-2.0 * kappa * wavelength)}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, nargs="+", default=[0.01, 0.005])
@@ -111,15 +122,12 @@ def main() -> None:
             if ds.attrs["run_status"] != "completed":
                 print(f"| {dx} | {setting} | - | run stopped: {ds.attrs['run_status']} |")
                 continue
-            hs, means = heights(ds.time_gauge.values, ds.eta_gauge.values, window)
-            x = ds.x_gauge.values - X_FIRST
-            kappa = -np.polyfit(x, np.log(hs), 1)[0]
-            loss2 = 1.0 - math.exp(-2.0 * kappa * wavelength)
-            loss1 = 1.0 - math.exp(-kappa * wavelength)
+            fit = decay(ds.x_gauge.values, ds.time_gauge.values, ds.eta_gauge.values, window,
+                        wavelength)
             n = counts["fluid"] + counts["fixed"] + counts["moving"]
-            print(f"| {dx} | {setting} | {H / dx:.0f} | {1e3 * hs[0]:.1f} | {100 * loss2:.1f} % "
-                  f"| {100 * loss1:.1f} % | {1e3 * means.mean():+.2f} | {n} | {wall:.0f} |",
-                  flush=True)
+            print(f"| {dx} | {setting} | {H / dx:.0f} | {1e3 * fit['h'][0]:.1f} "
+                  f"| {100 * fit['loss2']:.1f} % | {100 * fit['loss1']:.1f} % "
+                  f"| {1e3 * fit['mean'].mean():+.2f} | {n} | {wall:.0f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,54 @@
+"""The fit of tools/bench_wave_decay.py on synthetic gauge records with a known decay: each
+run's loss comes from its own records (two runs with different decay rates, heights and mean
+levels give their own losses), to the accuracy of the sampled sinusoid fit."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+_SPEC = importlib.util.spec_from_file_location(
+    "bench_wave_decay", Path(__file__).parents[1] / "tools" / "bench_wave_decay.py")
+assert _SPEC is not None and _SPEC.loader is not None
+bench = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(bench)
+
+WAVELENGTH = 1.745  # m: the benchmark's (T = 1.4 s, d = 0.18 m)
+
+
+def records(loss2: float, h0: float, mean: float, seed: int) -> tuple:
+    """Progressive wave of height h0 exp(-kappa x) with 1 - exp(-2 kappa lambda) = loss2, at
+    the benchmark's 17 gauges, sampled every 0.02 s, plus 0.2 mm of noise and a mean level."""
+    kappa = -math.log(1.0 - loss2) / (2.0 * WAVELENGTH)
+    x = bench.X_FIRST + WAVELENGTH / 8.0 * np.arange(17)
+    t = np.arange(0.0, 10.0, 0.02)
+    k, om = 2.0 * math.pi / WAVELENGTH, 2.0 * math.pi / bench.T
+    amp = 0.5 * h0 * np.exp(-kappa * (x - x[0]))
+    eta = amp[:, None] * np.cos(om * t[None, :] - k * x[:, None]) + mean
+    eta += np.random.default_rng(seed).normal(0.0, 2e-4, eta.shape)
+    return x, t, eta
+
+
+@pytest.mark.parametrize(("loss2", "h0", "mean"), [(0.598, 0.0179, -1.17e-3),
+                                                    (0.45, 0.0185, -0.81e-3),
+                                                    (0.05, 0.02, 0.0)])
+def test_decay_fit_recovers_the_loss_of_each_record(loss2: float, h0: float,
+                                                    mean: float) -> None:
+    x, t, eta = records(loss2, h0, mean, seed=1)
+    fit = bench.decay(x, t, eta, (7.0, 9.8), WAVELENGTH)
+    # 0.2 mm noise on 140 samples: heights to ~0.05 mm, the loss to a few tenths of a percent
+    assert fit["loss2"] == pytest.approx(loss2, abs=0.005)
+    assert fit["loss1"] == pytest.approx(1.0 - math.sqrt(1.0 - loss2), abs=0.005)
+    assert fit["h"][0] == pytest.approx(h0, abs=1e-4)
+    assert fit["mean"].mean() == pytest.approx(mean, abs=5e-5)
+
+
+def test_two_runs_give_their_own_losses() -> None:
+    """Two records a few percent apart in decay are told apart (not normalised away)."""
+    a = bench.decay(*records(0.598, 0.0179, -1.17e-3, seed=2), (7.0, 9.8), WAVELENGTH)
+    b = bench.decay(*records(0.570, 0.0185, -0.81e-3, seed=3), (7.0, 9.8), WAVELENGTH)
+    assert a["loss2"] - b["loss2"] == pytest.approx(0.028, abs=0.006)
