@@ -21,7 +21,8 @@ Measured (this commit, default window 8 dx, drift time 5 T1), mode-1 amplitude i
 period at rest / absorbing: piston 10.08 / 0.358 mm, R = 0.036; piston-flap 10.13 / 0.104 mm,
 R = 0.010. Without the absorber's restoring term -X_c/tau (wave_absorption.f90) the paddle
 drifts and R was 0.022 (piston) and 0.073 (piston-flap). With a = 0.01 m (one particle row)
-the paddle at rest keeps only 1.17 mm by the second period and the absorbing residual,
+the paddle at rest keeps only 1.17 mm by the second period (2.85 mm without SPHysics'
+tensile correction, docs/numerics_sph.md) and the absorbing residual,
 0.11-0.16 mm, is at the noise of the estimate: R 0.10-0.13, not a measure of the absorber.
 Criterion: R below 0.10 (issue 11).
 """

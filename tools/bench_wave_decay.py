@@ -102,7 +102,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, nargs="+", default=[0.01, 0.005])
     ap.add_argument("--settings", nargs="+", default=list(SETTINGS), choices=list(SETTINGS))
+    ap.add_argument("--heights", action="store_true",
+                    help="after the table, each run's fitted H (mm) at every gauge")
     args = ap.parse_args()
+    runs: list[tuple[str, np.ndarray]] = []
     k = sph.wavenumber(T, D)
     wavelength = 2.0 * math.pi / k
     kd = k * D
@@ -128,6 +131,10 @@ def main() -> None:
             print(f"| {dx} | {setting} | {H / dx:.0f} | {1e3 * fit['h'][0]:.1f} "
                   f"| {100 * fit['loss2']:.1f} % | {100 * fit['loss1']:.1f} % "
                   f"| {1e3 * fit['mean'].mean():+.2f} | {n} | {wall:.0f} |", flush=True)
+            runs.append((f"dx = {dx} {setting}", fit["h"]))
+    if args.heights:
+        for name, hs in runs:
+            print(f"{name}: H (mm) = " + " ".join(f"{1e3 * v:.2f}" for v in hs))
 
 
 if __name__ == "__main__":
