@@ -27,6 +27,12 @@ from pywrap.sweep import members, results
 
 pytestmark = pytest.mark.slow
 
+# simulated time of the members that are stopped mid-run: 30 s of plane_beach@resolved take
+# about 6 s of wall time on a quiet machine, so the stop (sent once the status file shows
+# t >= 0.2-0.5 s) reaches them mid-run; with 6 s (about 1.3 s of wall time) they could
+# finish first
+T_LONG = "30"
+
 PY = [sys.executable, "-m", "pywrap"]
 DASK = str(Path(sys.executable).parent / "dask")
 ENV = {**os.environ, "OMP_NUM_THREADS": "1"}
@@ -133,7 +139,7 @@ def test_worker_killed_mid_member_is_resumed_elsewhere(tmp_path: Path) -> None:
     with dask_cluster(tmp_path) as (address, workers):
         sweep = subprocess.Popen(
             [*PY, "sweep", "plane_beach@resolved", "--vary", "wavemaker.height=0.01,0.02",
-             "--t-end", "6", "--checkpoint-every", "0.5", "--scheduler", address, "--out",
+             "--t-end", T_LONG, "--checkpoint-every", "0.5", "--scheduler", address, "--out",
              str(out)], env=ENV, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
             run_dir, pid = _wait(lambda: _running_member(out, 0.5), 240, "a running member",
@@ -150,13 +156,13 @@ def test_worker_killed_mid_member_is_resumed_elsewhere(tmp_path: Path) -> None:
     launches = _launches(run_dir)
     assert launches == ["run", "resume"], launches  # from its checkpoint, on the other worker
     st = read_status(run_dir)
-    assert st["state"] == "finished" and st["t"] >= 6.0 - 1e-6
+    assert st["state"] == "finished" and st["t"] >= float(T_LONG) - 1e-6
 
 
 def test_interrupted_sweep_is_resumed(tmp_path: Path) -> None:
     out = tmp_path / "sweep"
     args = [*PY, "sweep", "plane_beach@resolved", "--vary", "wavemaker.height=0.01,0.02",
-            "--t-end", "6", "--checkpoint-every", "1", "--workers", "2", "--out", str(out)]
+            "--t-end", T_LONG, "--checkpoint-every", "1", "--workers", "2", "--out", str(out)]
     sweep = subprocess.Popen(args, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                              text=True, start_new_session=True)
     try:
@@ -186,7 +192,7 @@ def test_interrupted_sweep_is_resumed(tmp_path: Path) -> None:
     single = tmp_path / "single"
     height = resumed.split("=", 1)[1]
     subprocess.run([*PY, "run-boussinesq", "plane_beach@resolved", "--out", str(single),
-                    "--t-end", "6", "--set", f"wavemaker.height={height}"], check=True,
+                    "--t-end", T_LONG, "--set", f"wavemaker.height={height}"], check=True,
                    env=ENV, capture_output=True, timeout=300)
     a = xr.open_dataset(single / "boussinesq.nc")
     b = xr.open_dataset(out / "members" / resumed / "boussinesq.nc")
