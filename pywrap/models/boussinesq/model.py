@@ -74,6 +74,12 @@ class Setup:
     def dx(self) -> float:
         return float(self.nml["grid"]["dx"])
 
+    @functools.cached_property
+    def options(self) -> tuple[np.ndarray, np.ndarray]:
+        """The stepper's iopt and ropt, packed at the first call of the stepper and kept:
+        the settings are fixed during a run."""
+        return pack_options(self)
+
 
 @dataclass
 class State:
@@ -172,8 +178,9 @@ def advance_arguments(setup: Setup, state: State, t_stop: float) -> dict[str, An
     """The arguments of the Fortran stepper (fortran/boussinesq/api.f90, advance) by the
     names of its dummy arguments, so that none is given in the wrong place (f2py refuses an
     unknown name; tests/test_fortran_options.py checks them against api.f90); the settings
-    go in iopt and ropt by the slot names of pywrap.models.boussinesq.options."""
-    iopt, ropt = pack_options(setup)
+    go in iopt and ropt by the slot names of pywrap.models.boussinesq.options (Setup.options,
+    packed once)."""
+    iopt, ropt = setup.options
     return {
         # the state, advanced in place
         "eta": state.eta, "u": state.u, "ehist": state.ehist, "fhist": state.fhist,
