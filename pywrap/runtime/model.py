@@ -18,7 +18,6 @@ from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any, Protocol
 
-import numpy as np
 import xarray as xr
 
 from .. import cases
@@ -28,7 +27,7 @@ from ..errors import SolverError
 from . import checkpoint
 from .progress import ProgressLine
 from .runfolder import RunFolder, hold, start_fresh
-from .session import ModelSession, checkpoint_to_resume
+from .session import ModelSession, RunInProgress, checkpoint_to_resume
 
 Namelist = dict[str, dict[str, Any]]
 ProgressCallback = Callable[[float, float, int], None]
@@ -38,23 +37,12 @@ ProgressArg = ProgressCallback | bool | None
 CaseArg = str | os.PathLike[str] | cases.Case | Mapping[str, Any]
 
 
-class ModelRun(Protocol):
-    """A model's run in progress: what the loop, the session and a checkpoint see."""
+class ModelRun(RunInProgress, Protocol):
+    """A model's run in progress: what the loop sees, beyond what the session and a
+    checkpoint see (pywrap.runtime.session.RunInProgress: model, t, step, t_end, t_output,
+    checkpoint, dataset)."""
 
-    model: str
     nml: Namelist
-
-    @property
-    def t(self) -> float: ...
-
-    @property
-    def step(self) -> int: ...
-
-    @property
-    def t_end(self) -> float: ...
-
-    @property
-    def t_output(self) -> float: ...  # time of the last recorded output
 
     def stops(self) -> Iterable[Any]:
         """Where the stepper returns, from the run's current state on (those already passed
@@ -73,11 +61,6 @@ class ModelRun(Protocol):
         """The failure policy: leave the state and record at the last good output."""
         ...
 
-    def checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]: ...
-
-    def dataset(self, state: str, message: str) -> xr.Dataset:
-        """The results so far; state is finished, failed, running or interrupted."""
-        ...
 
 
 class Model(Protocol):

@@ -132,7 +132,9 @@ class RunInProgress(Protocol):
 
     def checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]: ...
 
-    def dataset(self, state: str, message: str) -> xr.Dataset: ...
+    def dataset(self, state: str, message: str) -> xr.Dataset:
+        """The results so far; state is finished, failed, running or interrupted."""
+        ...
 
 
 class ModelSession:
