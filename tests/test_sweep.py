@@ -284,3 +284,27 @@ def test_member_command_is_the_run_command_line(tmp_path: Path) -> None:
     assert members.command(d, m, str(tmp_path), "rerun")[-1] == "--overwrite"
     assert members.command(d, m, str(tmp_path), "resume")[3:] == [
         "resume", str(tmp_path / "members" / "000_height=0.01")]
+
+
+def test_a_folder_held_by_another_sweep_is_refused(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture) -> None:
+    """One sweep per DIR: a DIR whose lock another process holds (here a process holding it
+    as a sweep does) is refused in one line naming that process, and nothing runs."""
+    out = tmp_path / "sweep"
+    out.mkdir()
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time; from pywrap.runtime.runfolder import hold\n"
+         f"with hold({str(out)!r}, what='sweep'):\n    print('held', flush=True)\n"
+         "    time.sleep(60)"], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        status = main(["sweep", "plane_beach", "--vary", "wavemaker.height=0.01,0.02",
+                       "--t-end", "1", "--out", str(out)])
+    finally:
+        holder.kill()
+        holder.wait()
+    err = capsys.readouterr().err.strip()
+    assert status == 2
+    assert f"is in use by another sweep (process {holder.pid}" in err
+    assert len(err.splitlines()) == 1
+    assert not (out / "members").exists()

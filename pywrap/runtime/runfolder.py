@@ -317,8 +317,9 @@ def _holder(path: Path) -> str:
     return f"process {pid or '?'}, {what}"
 
 
-def acquire(path: str | os.PathLike[str]) -> None:
-    """Lock a run folder for this process (re-entrant; the folder must exist)."""
+def acquire(path: str | os.PathLike[str], what: str = "run") -> None:
+    """Lock a run folder (or a sweep folder: what = 'sweep', for the message) for this
+    process (re-entrant; the folder must exist)."""
     p = Path(path)
     key = os.path.realpath(p)
     if key in _held:
@@ -333,7 +334,7 @@ def acquire(path: str | os.PathLike[str]) -> None:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         os.close(fd)
-        raise CaseError(f"{p} is in use by another run ({_holder(p)}); wait for it to end, "
+        raise CaseError(f"{p} is in use by another {what} ({_holder(p)}); wait for it to end, "
                         "or stop it (Ctrl-C, kill -TERM), then try again") from None
     with contextlib.suppress(OSError):  # who holds it, for the message above (best effort)
         text = f"{os.getpid()} {socket.gethostname()}\n".encode()
@@ -359,13 +360,13 @@ def is_held(path: str | os.PathLike[str]) -> bool:
 
 
 @contextlib.contextmanager
-def hold(path: str | os.PathLike[str] | None) -> Iterator[None]:
+def hold(path: str | os.PathLike[str] | None, what: str = "run") -> Iterator[None]:
     """Hold a run folder's lock for the block (nothing for None); CaseError if another
-    process holds it."""
+    process holds it (the message names it another `what`)."""
     if path is None:
         yield
         return
-    acquire(path)
+    acquire(path, what)
     try:
         yield
     finally:

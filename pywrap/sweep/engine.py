@@ -17,7 +17,6 @@ which the tasks watch) and waits for them: rerunning the sweep resumes them.
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import json
 import logging
 import os
@@ -34,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import CaseError
-from ..runtime.runfolder import read_status
+from ..runtime.runfolder import hold, read_status
 from . import members as mb
 from .design import NAME as DESIGN_NAME
 from .design import Design, Member
@@ -42,7 +41,6 @@ from .progress import SweepProgress
 
 LOG_NAME = "sweep-member.log"
 STOP_NAME = ".sweep-stop"
-LOCK_NAME = ".sweep.lock"
 POLL = 0.25  # s between a task's looks at its member process and at the stop file
 CLIENT_POLL = 0.5  # s between the client's looks at the futures (and the progress line)
 STOP_WAIT = 120.0  # s the client waits for stopped members to write their checkpoints
@@ -189,19 +187,11 @@ def connect(scheduler: str | None = None, workers: int | None = None,
 
 @contextlib.contextmanager
 def _sweep_lock(out: Path) -> Iterator[None]:
-    """One sweep process per DIR at a time."""
+    """One sweep process per DIR at a time: the run folders' lock (pywrap.runtime.runfolder)
+    on DIR itself."""
     out.mkdir(parents=True, exist_ok=True)
-    fd = os.open(out / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        os.close(fd)
-        raise CaseError(f"{out} is in use by another sweep; wait for it to end, or stop it "
-                        "(Ctrl-C), then try again") from None
-    try:
+    with hold(out, what="sweep"):
         yield
-    finally:
-        os.close(fd)
 
 
 @dataclass
