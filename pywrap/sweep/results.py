@@ -18,36 +18,19 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from .. import io as pio
 from .design import Design, Member
 from .members import folder
 
 NAME = "sweep.nc"
 N_PERIODS = 5
-_GAUGE_TIME = ("time_gauge", "time_g")  # the unified name first, then the SPH one
-_GAUGE_X = ("x_gauge", "x_station")
 
 
 def read_results(path: str | os.PathLike[str]) -> xr.Dataset:
-    """A model's results file with the names of the unified format (``format_version`` 2):
-    ``time_gauge``, ``x_gauge`` and the global attribute ``run_status`` ('completed' when
-    the run finished). Also reads the names before it: SPH ``time_g``, ``x_gauge`` and
-    ``status = 'complete'``; Boussinesq ``time_gauge``, ``x_station`` and ``run_status``.
-    The one function through which the sweep reads a member's netCDF (pywrap.cf.decode
-    undoes what pywrap.io.write_netcdf encodes)."""
-    from .. import cf
-
-    with xr.open_dataset(path, engine="netcdf4", decode_times=False,
-                         decode_timedelta=False) as ds:
-        ds = cf.decode(ds.load())  # times in s, the string labels of model and region
-    rename = {}
-    for names in (_GAUGE_TIME, _GAUGE_X):
-        old = [n for n in names[1:] if n in ds.variables or n in ds.dims]
-        if names[0] not in ds.variables and old:
-            rename[old[0]] = names[0]
-    ds = ds.rename(rename)
-    status = str(ds.attrs.get("run_status", ds.attrs.get("status", "")))
-    ds.attrs["run_status"] = "completed" if status in ("complete", "completed") else status
-    return ds
+    """A member's netCDF file with the names of the unified format (``format_version`` 2:
+    ``time_gauge``, ``x_gauge``, ``run_status``), older files upgraded on read: the one
+    function through which the sweep reads a member's results (pywrap.io.read_netcdf)."""
+    return pio.read_netcdf(path)
 
 
 def _period(ds: xr.Dataset) -> float | None:
@@ -213,7 +196,6 @@ def _label(ds: xr.Dataset, design: Design, members: list[Member],
 
 
 def write(ds: xr.Dataset, out: str | os.PathLike[str]) -> Path:
-    from .. import io as pio
 
     path = Path(out) / NAME
     return pio.write_atomic(path, lambda p: ds.to_netcdf(p, engine="netcdf4"))
