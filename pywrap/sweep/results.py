@@ -196,6 +196,5 @@ def _label(ds: xr.Dataset, design: Design, members: list[Member],
 
 
 def write(ds: xr.Dataset, out: str | os.PathLike[str]) -> Path:
-
     path = Path(out) / NAME
     return pio.write_atomic(path, lambda p: ds.to_netcdf(p, engine="netcdf4"))
