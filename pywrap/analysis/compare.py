@@ -33,7 +33,7 @@ import xarray as xr
 
 from .. import __version__
 from ..errors import CaseError
-from . import matching
+from . import matching, reflection
 
 PAPER_TIMES = (28.0, 28.7, 29.4)
 FLAT_GAUGES = (0.25, 0.5, 0.75)  # m: flat-bed gauges of the incident-wave check
@@ -460,6 +460,7 @@ class _Incident:
     early: tuple[float, float]  # the early window at x_ref
     early_ok: bool  # it holds a whole period
     fe: np.ndarray  # (model, (height, phase)) over the early window
+    sep: tuple[reflection.Separated, reflection.Separated] | None  # (boussinesq, sph)
 
 
 def _incident_wave(bous: xr.Dataset, sph: xr.Dataset, c: _Common,
@@ -482,7 +483,36 @@ def _incident_wave(bous: xr.Dataset, sph: xr.Dataset, c: _Common,
         fe = _fits(c.t_all[early], [c.eta_b[early, j_ref], c.eta_s[early, j_ref]], T)
     else:
         fe = np.full((2, 2), np.nan)
-    return _Incident(xf, jf, fit_b, fit_s, flat_lag, j_ref, (e0, e1), ok, fe)
+    sep = None
+    if len(jf) >= 2:  # incident and reflected waves over the window (Mansard & Funke 1980)
+        depth = c.geo.still_water_level - float(c.geo.bed(x[jf[0]]))
+        sep = tuple(reflection.separate(x[jf], tw, eta[win][:, jf].T, T, depth)
+                    for eta in (c.eta_b, c.eta_s))
+    return _Incident(xf, jf, fit_b, fit_s, flat_lag, j_ref, (e0, e1), ok, fe, sep)
+
+
+def _separated_vars(inc: _Incident, x_ref: float, T: float) -> dict[str, tuple]:
+    """comparison.nc variables of the incident/reflected separation (none without it)."""
+    if inc.sep is None:
+        return {}
+    sb, ss = inc.sep
+    lag = ((ss.incident_phase(x_ref) - sb.incident_phase(x_ref)) / (2 * math.pi) * T
+           + 0.5 * T) % T - 0.5 * T
+    where = "at the flat-bed gauges over the window (Mansard & Funke 1980)"
+    return {
+        "incident_height_separated": ("model", [sb.incident_height, ss.incident_height],
+                                      {"units": "m", "long_name": "height of the incident "
+                                       "wave separated from the reflected one " + where}),
+        "reflected_height": ("model", [sb.reflected_height, ss.reflected_height],
+                             {"units": "m", "long_name": "height of the reflected wave " + where}),
+        "reflection_coefficient": ("model", [sb.reflection_coefficient,
+                                             ss.reflection_coefficient],
+                                   {"units": "1", "long_name": "reflected over incident "
+                                    "height " + where}),
+        "incident_phase_lag_separated": ((), lag, {"units": "s", "long_name": "time by which "
+                                         "the SPH incident wave lags the Boussinesq one at the "
+                                         "reference gauge " + where}),
+    }
 
 
 def _velocity_profiles(bous: xr.Dataset, sph: xr.Dataset, c: _Common, st: np.ndarray,
@@ -583,6 +613,7 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
             "incident_phase_lag": ("x_flat", inc.flat_lag, {"units": "s", "long_name": "time by "
                                    "which the SPH first harmonic lags the Boussinesq one at "
                                    "the flat-bed gauges over the window"}),
+            **_separated_vars(inc, float(x[inc.j_ref]), T),
             "early_height": ("model", inc.fe[:, 0], {"units": "m", "long_name": "incident height "
                              "at the reference gauge over the early record (first harmonic)"}),
             "early_phase": ("model", inc.fe[:, 1], {"units": "rad", "long_name": "incident phase "
@@ -668,6 +699,13 @@ def metrics_table(cmp: xr.Dataset) -> str:
             lines.append(f"flat bed x = {xf:g} m (window): H boussinesq {hb:.2f} mm, sph "
                          f"{hs:.2f} mm (ratio {hs / hb:.3f}); SPH lag "
                          f"{float(cmp.incident_phase_lag.values[j]) / T:+.3f} T")
+    if "reflection_coefficient" in cmp:
+        hb, hs = cmp.incident_height_separated.values * 1e3
+        rb, rs = cmp.reflection_coefficient.values
+        lag = float(cmp.incident_phase_lag_separated) / float(cmp.attrs["wave_period"])
+        lines.append(f"incident wave separated from the reflected one (flat-bed gauges, window):"
+                     f" H boussinesq {hb:.2f} mm, sph {hs:.2f} mm (ratio {hs / hb:.3f}); SPH lag"
+                     f" {lag:+.3f} T; reflection coefficient boussinesq {rb:.3f}, sph {rs:.3f}")
     lines.append(f"{'region':8}{'eta rmse':>10}{'bias':>9}{'corr':>7}{'aligned':>9}{'corr':>7}"
                  f"{'H rmse':>9}{'bias':>9}{'corr':>7}  (mm)")
     for r in range(cmp.sizes["region"]):
