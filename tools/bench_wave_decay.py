@@ -5,14 +5,19 @@ at x = 0.1 m) run down a flat flume long enough that nothing comes back from its
 the measurement window (the end is a dissipative 1:10 beach starting 1 m before it). H(x) is
 the least-squares sinusoid at the paddle frequency fitted to eta(t) at gauges every lambda/8
 over the first two wavelengths from x = 0.5 m, in the window where the wave train is
-established at the last gauge and no reflection has reached it. The script prints, per
-resolution and setting: H/dx, the height loss over two wavelengths (from a fit
-H = H0 exp(-kappa x)), the loss per wavelength, the mean level over the window (mean of eta at
-the gauges) and the wall time. Settings: 'shipped' = plane_beach's SPH physics; 'delta' =
-Fourtakas et al. (2019) density diffusion with wall neighbours (fourtakas_full, delta = 0.1),
-alpha = 0.01, no density filter, no SPS. Not a test: run it by hand, e.g.
+established at the last gauge (--settle periods after the group front reaches it) and no
+reflection has reached it (--window periods long; the flume ends just far enough away).
+The script prints, per resolution and setting: H/dx, the height loss over two wavelengths
+(from a fit H = H0 exp(-kappa x)), the loss per wavelength, the same loss of inviscid linear
+theory over the same window (the paddle's own signal, ramp included, propagated with the
+exact dispersion relation: what the window's front transient alone accounts for), the mean
+level over the window (mean of eta at the gauges) and the wall time. Settings: 'shipped' =
+plane_beach's SPH physics; 'delta' = Fourtakas et al. (2019) density diffusion with wall
+neighbours (fourtakas_full, delta = 0.1), alpha = 0.01, no density filter, no SPS.
+Not a test: run it by hand, e.g.
 
-    OMP_NUM_THREADS=2 .venv/bin/python tools/bench_wave_decay.py --dx 0.01 0.005
+    OMP_NUM_THREADS=2 .venv/bin/python tools/bench_wave_decay.py --dx 0.01 0.005 --heights \
+        --keep decay_records
 
 (dx = 0.0025 m is 16x the particles of 0.01 m and about 8x its steps per particle: hours.)
 """
@@ -21,7 +26,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -47,14 +54,14 @@ SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
 }
 
 
-def flume(dx: float, setting: str, wavelength: float, cg: float) -> tuple[dict, tuple]:
-    """Namelist of the flume and the measurement window (t0, t1)."""
+def flume(dx: float, setting: str, wavelength: float, cg: float, settle: float = 2.0,
+          window: float = 1.0) -> tuple[dict, tuple]:
+    """Namelist of the flume and the measurement window (t0, t1): the window opens `settle`
+    periods after the group front (at cg) reaches the last gauge and lasts `window` periods."""
     x_last = X_FIRST + 2.0 * wavelength
-    # train established at the last gauge: front at cg, plus the one-period ramp and two
-    # periods; window of two periods; the end then lies where its reflection (at cg) reaches
-    # the last gauge after the window
-    t0 = (x_last - X_PADDLE) / cg + 3.0 * T
-    t1 = t0 + 2.0 * T
+    # the end lies where its reflection (at cg) reaches the last gauge after the window
+    t0 = (x_last - X_PADDLE) / cg + settle * T
+    t1 = t0 + window * T
     x_end = 0.5 * (t1 * cg + X_PADDLE + x_last) + 1.0
     nml = {
         "domain": {"xmin": 0.0, "xmax": x_end, "zmin": -0.05, "zmax": 0.4, "dx": dx,
@@ -98,10 +105,51 @@ def decay(x: np.ndarray, t: np.ndarray, eta: np.ndarray, window: tuple[float, fl
             "loss2": 1.0 - math.exp(-2.0 * kappa * wavelength)}
 
 
+def linear_records(x: np.ndarray, t_end: float, stroke: float, dt: float = 0.01) -> tuple:
+    """Inviscid linear theory of the piston's own signal X(t) = (S/2) r(t) sin(omega t) (the
+    ramp r of fortran/sph/wavemaker.f90 over one period): each Fourier component of X gives
+    the progressive wave of Biesel's transfer function H/S(omega) = 4 sinh^2 kd/(sinh 2kd +
+    2kd) (Dean & Dalrymple 1991 sec. 6.2), travelling with omega^2 = g k tanh kd; evanescent
+    modes are left out (the gauges lie more than 2 d from the paddle). Returns (t, eta)."""
+    pad = 20.0 * t_end  # zeros before the start and a slow taper after: no wrap-around
+    t = np.arange(-pad, t_end + pad, dt)
+    om = 2.0 * math.pi / T
+    r = np.clip(t, 0.0, T) / T
+    r = 0.5 * (1.0 - np.cos(math.pi * r))
+    taper = np.cos(0.5 * math.pi * np.clip((t - t_end - 0.2 * pad) / (0.6 * pad), 0.0, 1.0))
+    xh = np.fft.rfft(0.5 * stroke * r * np.sin(om * t) * taper**2)
+    w = 2.0 * math.pi * np.fft.rfftfreq(t.size, dt)
+    k = np.array([sph.wavenumber(2.0 * math.pi / wi, D) if wi * wi * D / 9.81 < 20.0
+                  else wi * wi / 9.81 for wi in np.maximum(w, 1e-9)])
+    kd = np.minimum(k * D, 300.0)
+    gain = 4.0 * np.sinh(kd) ** 2 / (np.sinh(2.0 * kd) + 2.0 * kd)
+    eta = np.array([np.fft.irfft(1j * gain * xh * np.exp(-1j * k * (xi - X_PADDLE)), t.size)
+                    for xi in x])
+    keep = (t >= 0.0) & (t <= t_end)
+    return t[keep], eta[:, keep]
+
+
+class Ticker:
+    """Progress callback: a line on stderr every half simulated second (runs take hours)."""
+
+    def __init__(self, t_start: float) -> None:
+        self.t_start, self.next = t_start, 0.5
+
+    def __call__(self, t: float, t_end: float, nstep: int) -> None:
+        if t >= self.next:
+            self.next += 0.5
+            print(f"  t = {t:.2f} of {t_end:.2f} s, step {nstep}, "
+                  f"{time.perf_counter() - self.t_start:.0f} s", file=sys.stderr, flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, nargs="+", default=[0.01, 0.005])
     ap.add_argument("--settings", nargs="+", default=list(SETTINGS), choices=list(SETTINGS))
+    ap.add_argument("--settle", type=float, default=2.0,
+                    help="periods from the group front at the last gauge to the window")
+    ap.add_argument("--window", type=float, default=1.0, help="window length in periods")
+    ap.add_argument("--keep", type=Path, help="folder to write each run's gauge records to")
     ap.add_argument("--heights", action="store_true",
                     help="after the table, each run's fitted H (mm) at every gauge")
     args = ap.parse_args()
@@ -112,25 +160,35 @@ def main() -> None:
     cg = 0.5 * (1.0 + 2.0 * kd / math.sinh(2.0 * kd)) * wavelength / T
     print(f"T = {T} s, d = {D} m, H = {H} m, lambda = {wavelength:.3f} m, c_g = {cg:.3f} m/s; "
           f"gauges x = {X_FIRST} .. {X_FIRST + 2 * wavelength:.2f} m every lambda/8")
+    nml, window = flume(args.dx[0], args.settings[0], wavelength, cg, args.settle, args.window)
+    x = np.asarray(nml["output"]["gauges_x"])
+    lin = decay(x, *linear_records(x, window[1], H / sph.wavemaker_transfer("piston", T, D)),
+                window, wavelength)
+    print(f"window {window[0]:.2f}-{window[1]:.2f} s; flume {nml['domain']['xmax']:.2f} m; "
+          f"inviscid linear theory over it: loss over 2 lambda {100 * lin['loss2']:+.2f} %")
     print("| dx (m) | setting | H/dx | H at x = 0.5 m (mm) | loss over 2 lambda | loss per lambda "
-          "| mean level (mm) | particles | wall (s) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| linear theory, same window | mean level (mm) | particles | wall (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for dx in args.dx:
         for setting in args.settings:
-            nml, window = flume(dx, setting, wavelength, cg)
+            nml, window = flume(dx, setting, wavelength, cg, args.settle, args.window)
             counts = sph.count_particles(sph.load_namelist(nml))
             t_start = time.perf_counter()
-            ds = sph.run(nml, progress=False)
+            ds = sph.run(nml, progress=Ticker(t_start))
             wall = time.perf_counter() - t_start
             if ds.attrs["run_status"] != "completed":
                 print(f"| {dx} | {setting} | - | run stopped: {ds.attrs['run_status']} |")
                 continue
+            if args.keep:
+                args.keep.mkdir(parents=True, exist_ok=True)
+                ds[["eta_gauge"]].to_netcdf(args.keep / f"decay_dx{dx}_{setting}.nc")
             fit = decay(ds.x_gauge.values, ds.time_gauge.values, ds.eta_gauge.values, window,
                         wavelength)
             n = counts["fluid"] + counts["fixed"] + counts["moving"]
             print(f"| {dx} | {setting} | {H / dx:.0f} | {1e3 * fit['h'][0]:.1f} "
                   f"| {100 * fit['loss2']:.1f} % | {100 * fit['loss1']:.1f} % "
-                  f"| {1e3 * fit['mean'].mean():+.2f} | {n} | {wall:.0f} |", flush=True)
+                  f"| {100 * lin['loss2']:+.1f} % | {1e3 * fit['mean'].mean():+.2f} | {n} "
+                  f"| {wall:.0f} |", flush=True)
             runs.append((f"dx = {dx} {setting}", fit["h"]))
     if args.heights:
         for name, hs in runs:
