@@ -96,3 +96,31 @@ def test_short_run_compares_at_the_last_snapshots_and_says_so() -> None:
     cmp = compare(_bous(t), _sph(t))
     assert cmp.time_compare.values[-1] == pytest.approx(t[-1])
     assert "last available snapshots" in cmp.attrs["note"]
+
+
+def test_incident_wave_is_separated_from_the_reflected_one() -> None:
+    """SPH: the progressive wave plus a reflected wave K_R = 0.3 (a partial standing wave,
+    whose total H varies from gauge to gauge); the separation at the flat-bed gauges returns
+    each model's incident height, K_R and the incident wave's lag TAU."""
+    t = np.round(np.arange(0, 30.0 + 1e-9, 0.07), 10)
+    sph = _sph(t)
+    xe = sph.x_eta.values
+    sph["eta"] = sph.eta + 0.3 * GAIN * A * np.cos(-K * xe[None, :] - 2 * np.pi / T * t[:, None]
+                                                   + 1.0)
+    cmp = compare(_bous(t), sph)
+    ratio = cmp.incident_height.sel(model="sph") / cmp.incident_height.sel(model="boussinesq")
+    assert float(ratio.max() - ratio.min()) > 0.2  # the totals are not the incident wave
+    assert cmp.incident_height_separated.values == pytest.approx([2 * A, 2 * GAIN * A],
+                                                                 rel=0.01)
+    assert cmp.reflection_coefficient.values == pytest.approx([0.0, 0.3], abs=0.01)
+    assert float(cmp.incident_phase_lag_separated) == pytest.approx(TAU, abs=0.01)
+    assert "reflection coefficient" in metrics_table(cmp)
+
+
+def test_gauges_that_cannot_separate_leave_the_other_metrics() -> None:
+    t = np.round(np.arange(0, 30.0 + 1e-9, 0.07), 10)
+    # both gauges fall on the same Boussinesq point (dx = 0.05 m): nothing to separate with
+    with pytest.warns(UserWarning, match="half a wavelength"):
+        cmp = compare(_bous(t), _sph(t), flat_gauges=(0.5, 0.51))
+    assert "reflection_coefficient" not in cmp
+    assert cmp.phase_lag.values == pytest.approx(TAU, abs=0.01)

@@ -486,8 +486,11 @@ def _incident_wave(bous: xr.Dataset, sph: xr.Dataset, c: _Common,
     sep = None
     if len(jf) >= 2:  # incident and reflected waves over the window (Mansard & Funke 1980)
         depth = c.geo.still_water_level - float(c.geo.bed(x[jf[0]]))
-        sep = tuple(reflection.separate(x[jf], tw, eta[win][:, jf].T, T, depth)
-                    for eta in (c.eta_b, c.eta_s))
+        try:
+            sep = tuple(reflection.separate(x[jf], tw, eta[win][:, jf].T, T, depth)
+                        for eta in (c.eta_b, c.eta_s))
+        except CaseError as err:  # gauges that cannot separate: the other metrics stand
+            warnings.warn(f"no incident/reflected separation: {err}", stacklevel=3)
     return _Incident(xf, jf, fit_b, fit_s, flat_lag, j_ref, (e0, e1), ok, fe, sep)
 
 
