@@ -72,3 +72,13 @@ def test_window_of_the_benchmark_holds_the_established_train() -> None:
         losses.append(fit["loss2"])
     assert abs(losses[0]) < 0.005
     assert losses[1] > 0.02
+
+
+def test_period_losses_tell_a_steady_decay_from_an_establishing_train() -> None:
+    x, t, eta = records(0.3, 0.02, 0.0, seed=4)
+    steady = [v for _, v in bench.period_losses(x, t, eta, WAVELENGTH)]
+    assert steady == pytest.approx([0.3] * len(steady), abs=0.01)
+    # the far gauges' heights still growing by 10 % per period: the loss falls period by period
+    growth = 1.0 + 0.1 * (x[:, None] - x[0]) / (x[-1] - x[0]) * (t[None, :] / bench.T)
+    rising = [v for _, v in bench.period_losses(x, t, eta * growth, WAVELENGTH)]
+    assert all(b < a - 0.01 for a, b in zip(rising, rising[1:], strict=False))

@@ -129,6 +129,18 @@ def linear_records(x: np.ndarray, t_end: float, stroke: float, dt: float = 0.01)
     return t[keep], eta[:, keep]
 
 
+def period_losses(x: np.ndarray, t: np.ndarray, eta: np.ndarray, wavelength: float
+                  ) -> list[tuple[float, float]]:
+    """(start, loss over two wavelengths) of the decay fit in each whole period of the
+    records: while the train is still establishing at the far gauges the loss falls from one
+    period to the next; in the steady state it stays put."""
+    out = []
+    for k in range(int((t[-1] - t[0] + 1e-9) // T)):
+        t0 = t[0] + k * T
+        out.append((t0, decay(x, t, eta, (t0, t0 + T), wavelength)["loss2"]))
+    return out
+
+
 class Ticker:
     """Progress callback: a line on stderr every half simulated second (runs take hours)."""
 
@@ -181,7 +193,7 @@ def main() -> None:
                 continue
             if args.keep:
                 args.keep.mkdir(parents=True, exist_ok=True)
-                ds[["eta_gauge"]].to_netcdf(args.keep / f"decay_dx{dx}_{setting}.nc")
+                ds[["eta_gauge", "x_gauge"]].to_netcdf(args.keep / f"decay_dx{dx}_{setting}.nc")
             fit = decay(ds.x_gauge.values, ds.time_gauge.values, ds.eta_gauge.values, window,
                         wavelength)
             n = counts["fluid"] + counts["fixed"] + counts["moving"]
@@ -189,10 +201,14 @@ def main() -> None:
                   f"| {100 * fit['loss2']:.1f} % | {100 * fit['loss1']:.1f} % "
                   f"| {100 * lin['loss2']:+.1f} % | {1e3 * fit['mean'].mean():+.2f} | {n} "
                   f"| {wall:.0f} |", flush=True)
-            runs.append((f"dx = {dx} {setting}", fit["h"]))
+            trend = period_losses(ds.x_gauge.values, ds.time_gauge.values, ds.eta_gauge.values,
+                                  wavelength)
+            runs.append((f"dx = {dx} {setting}", fit["h"], trend))
     if args.heights:
-        for name, hs in runs:
+        for name, hs, trend in runs:
             print(f"{name}: H (mm) = " + " ".join(f"{1e3 * v:.2f}" for v in hs))
+            print(f"{name}: loss over 2 lambda in each period from t = "
+                  + ", ".join(f"{t0:.1f} s: {100 * v:.1f} %" for t0, v in trend[2:]))
 
 
 if __name__ == "__main__":
