@@ -19,6 +19,8 @@ Not a test: run it by hand, e.g.
     OMP_NUM_THREADS=2 .venv/bin/python tools/bench_wave_decay.py --dx 0.01 0.005 --heights \
         --keep decay_records
 
+and one change at a time with --set, e.g. --set physics.boundary=repulsive.
+
 (dx = 0.0025 m is 16x the particles of 0.01 m and about 8x its steps per particle: hours.)
 """
 
@@ -33,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from pywrap import sph
+from pywrap import cases, sph
 
 T, D, H = 1.4, 0.18, 0.02
 X_PADDLE = 0.1
@@ -161,6 +163,9 @@ def main() -> None:
     ap.add_argument("--settle", type=float, default=2.0,
                     help="periods from the group front at the last gauge to the window")
     ap.add_argument("--window", type=float, default=1.0, help="window length in periods")
+    ap.add_argument("--set", dest="overrides", action="append", default=[],
+                    metavar="GROUP.KEY=VALUE", help="change one namelist key of every run "
+                    "(repeatable), e.g. physics.boundary=repulsive")
     ap.add_argument("--keep", type=Path, help="folder to write each run's gauge records to")
     ap.add_argument("--heights", action="store_true",
                     help="after the table, each run's fitted H (mm) at every gauge")
@@ -184,6 +189,8 @@ def main() -> None:
     for dx in args.dx:
         for setting in args.settings:
             nml, window = flume(dx, setting, wavelength, cg, args.settle, args.window)
+            for group, keys in cases.parse_overrides(args.overrides, "sph").items():
+                nml[group].update(keys)
             counts = sph.count_particles(sph.load_namelist(nml))
             t_start = time.perf_counter()
             ds = sph.run(nml, progress=Ticker(t_start))
