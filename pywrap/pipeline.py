@@ -15,9 +15,9 @@ import signal
 import sys
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Any
 
 from . import __version__, cases, limits, registry
@@ -243,7 +243,26 @@ def _on_sph_clock(ds: Any, out: Path) -> Any:
     return ds
 
 
-def plan_run_both(args: argparse.Namespace) -> SimpleNamespace:
+@dataclass(frozen=True)
+class RunBothPlan:
+    """What run-both runs, once plan_run_both has checked it."""
+
+    out: Path
+    case: cases.Case
+    sph: Any  # the paddle model's module, None when the case or this install has none
+    bous: Any  # the source model's module
+    sph_overrides: dict[str, dict[str, Any]]
+    bous_overrides: list[str]  # with the matched source's
+    base_overrides: list[str]  # without them (--match record sets the source afterwards)
+    nml: dict[str, dict[str, Any]] | None  # the SPH namelist
+    bous_nml: dict[str, dict[str, Any]]
+    t_end: float | None
+    bous_t_end: float | None
+    match: matching.Match | None
+    record: bool  # --match record
+
+
+def plan_run_both(args: argparse.Namespace) -> RunBothPlan:
     """Everything run-both checks before it runs: both namelists loaded and validated,
     the times, the sizes and the matched source (CaseError naming the parameter).
     The sweep validates its run-both members through this function."""
@@ -293,19 +312,15 @@ def plan_run_both(args: argparse.Namespace) -> SimpleNamespace:
             raise CaseError(f"--match record calibrates on the SPH record before the beach's "
                             f"reflection returns: allowed --t-end >= {t_need:.3g} s "
                             "(or --match theory)")
-    return SimpleNamespace(out=out, case=case, sph=sph, bous=bous, sph_overrides=sph_overrides,
-                           bous_overrides=bous_overrides, base_overrides=base_overrides,
-                           nml=nml, bous_nml=bous_nml, t_end=t_end, bous_t_end=bous_t_end,
-                           match=match, record=record)
+    return RunBothPlan(out=out, case=case, sph=sph, bous=bous, sph_overrides=sph_overrides,
+                       bous_overrides=bous_overrides, base_overrides=base_overrides, nml=nml,
+                       bous_nml=bous_nml, t_end=t_end, bous_t_end=bous_t_end, match=match,
+                       record=record)
 
 
 def cmd_run_both(args: argparse.Namespace) -> int:
     p = plan_run_both(args)
-    out, case, sph, bous, t_end, match, record = (p.out, p.case, p.sph, p.bous, p.t_end,
-                                                  p.match, p.record)
-    sph_overrides, bous_overrides, base_overrides = (p.sph_overrides, p.bous_overrides,
-                                                     p.base_overrides)
-    nml, bous_nml, bous_t_end = p.nml, p.bous_nml, p.bous_t_end
+    out, case, sph, nml, match, record = p.out, p.case, p.sph, p.nml, p.match, p.record
     models = [SOURCE] + ([PADDLE] if sph is not None else [])
     if record:
         models = [PADDLE, SOURCE]  # the source is set from the paddle model's record
@@ -328,21 +343,22 @@ def cmd_run_both(args: argparse.Namespace) -> int:
                 matching.write(match, out)
                 log.say(_match_line(match))
                 if record:  # the theory's namelist, for a resume that starts the Boussinesq half
-                    cases.write_namelist(bous_nml, out / f"{SOURCE}.nml")
+                    cases.write_namelist(p.bous_nml, out / f"{SOURCE}.nml")
                     log.say("--match record: the SPH model runs first; the Boussinesq source "
                             "is then set from its early record")
 
             def bous_step() -> Any:
                 if record:
-                    return _bous_from_record(case, base_overrides, t_end, out, folder, log.say)
-                return _on_sph_clock(bous.run(
-                    case, bous_overrides, t_end=bous_t_end, out_dir=out,
+                    return _bous_from_record(case, p.base_overrides, p.t_end, out, folder,
+                                             log.say)
+                return _on_sph_clock(p.bous.run(
+                    case, p.bous_overrides, t_end=p.bous_t_end, out_dir=out,
                     progress=job.callback(SOURCE), overwrite=True, run_folder=folder),
                     out)
 
             steps = {
                 SOURCE: bous_step,
-                PADDLE: lambda: sph.run(case, sph_overrides, args.t_end, out,
+                PADDLE: lambda: sph.run(case, p.sph_overrides, args.t_end, out,
                                         job.callback(PADDLE), run_folder=folder),
             }
             steps = {m: steps[m] for m in models}
