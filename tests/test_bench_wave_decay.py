@@ -59,13 +59,10 @@ def test_window_of_the_benchmark_holds_the_established_train() -> None:
     a run: over the benchmark's window its 'loss' is the front transient alone, under 0.5 %
     of H over two wavelengths (the 5 % target then measures the SPH, not the window); a window
     opened half a period after the group front loses over 2 %, and the check sees it."""
-    k = 2.0 * math.pi / WAVELENGTH
-    kd = k * bench.D
-    cg = 0.5 * (1.0 + 2.0 * kd / math.sinh(2.0 * kd)) * WAVELENGTH / bench.T
     stroke = bench.H / bench.sph.wavemaker_transfer("piston", bench.T, bench.D)
     losses = []
     for settle in (2.0, 0.5):
-        nml, window = bench.flume(0.01, "shipped", WAVELENGTH, cg, settle=settle)
+        nml, window = bench.flume(0.01, "shipped", settle=settle)
         x = np.asarray(nml["output"]["gauges_x"])
         fit = bench.decay(x, *bench.linear_records(x, window[1], stroke), window, WAVELENGTH)
         assert fit["h"][0] == pytest.approx(bench.H, rel=0.01)  # Biesel's H at the first gauge

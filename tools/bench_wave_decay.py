@@ -36,10 +36,14 @@ from typing import Any
 import numpy as np
 
 from pywrap import cases, sph
+from pywrap.analysis import matching
 
 T, D, H = 1.4, 0.18, 0.02
 X_PADDLE = 0.1
 X_FIRST = 0.5
+WAVELENGTH = 2.0 * math.pi / matching.linear_wavenumber(T, D)
+CG = matching.group_velocity(T, D)
+X_GAUGES = X_FIRST + WAVELENGTH / 8.0 * np.arange(17)  # two wavelengths every lambda/8
 
 SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
     "shipped": {
@@ -56,15 +60,19 @@ SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
 }
 
 
-def flume(dx: float, setting: str, wavelength: float, cg: float, settle: float = 2.0,
-          window: float = 1.0) -> tuple[dict, tuple]:
-    """Namelist of the flume and the measurement window (t0, t1): the window opens `settle`
-    periods after the group front (at cg) reaches the last gauge and lasts `window` periods."""
-    x_last = X_FIRST + 2.0 * wavelength
-    # the end lies where its reflection (at cg) reaches the last gauge after the window
-    t0 = (x_last - X_PADDLE) / cg + settle * T
+def measurement(settle: float = 2.0, window: float = 1.0) -> tuple[float, float, float]:
+    """The window (t0, t1) and the flume's end x_end: the window opens `settle` periods after
+    the linear group front reaches the last gauge and lasts `window` periods; the end lies
+    where its reflection (at c_g) reaches the last gauge after the window."""
+    t0 = (X_GAUGES[-1] - X_PADDLE) / CG + settle * T
     t1 = t0 + window * T
-    x_end = 0.5 * (t1 * cg + X_PADDLE + x_last) + 1.0
+    return t0, t1, 0.5 * (t1 * CG + X_PADDLE + X_GAUGES[-1]) + 1.0
+
+
+def flume(dx: float, setting: str, settle: float = 2.0, window: float = 1.0
+          ) -> tuple[dict, tuple]:
+    """Namelist of the flume and the measurement window (t0, t1) (``measurement``)."""
+    t0, t1, x_end = measurement(settle, window)
     nml = {
         "domain": {"xmin": 0.0, "xmax": x_end, "zmin": -0.05, "zmax": 0.4, "dx": dx,
                    "h": 1.3 * dx},
@@ -76,7 +84,7 @@ def flume(dx: float, setting: str, wavelength: float, cg: float, settle: float =
         "wavemaker": {"kind": "piston", "x": X_PADDLE, "z_top": 0.3, "wave_height": H,
                       "period": T, "ramp_time": T},
         "output": {"t_end": t1, "dt_out": 0.02,
-                   "gauges_x": list(X_FIRST + wavelength / 8.0 * np.arange(17))},
+                   "gauges_x": list(X_GAUGES)},
     }
     for group, keys in SETTINGS[setting].items():
         nml[group].update(keys)
@@ -121,10 +129,9 @@ def linear_records(x: np.ndarray, t_end: float, stroke: float, dt: float = 0.01)
     taper = np.cos(0.5 * math.pi * np.clip((t - t_end - 0.2 * pad) / (0.6 * pad), 0.0, 1.0))
     xh = np.fft.rfft(0.5 * stroke * r * np.sin(om * t) * taper**2)
     w = 2.0 * math.pi * np.fft.rfftfreq(t.size, dt)
-    k = np.array([sph.wavenumber(2.0 * math.pi / wi, D) if wi * wi * D / 9.81 < 20.0
-                  else wi * wi / 9.81 for wi in np.maximum(w, 1e-9)])
-    kd = np.minimum(k * D, 300.0)
-    gain = 4.0 * np.sinh(kd) ** 2 / (np.sinh(2.0 * kd) + 2.0 * kd)
+    k = np.array([matching.linear_wavenumber(2.0 * math.pi / wi, D)
+                  for wi in np.maximum(w, 1e-9)])
+    gain = np.array([matching.transfer(kd, 1.0, 0.0) for kd in np.minimum(k * D, 300.0)])
     eta = np.array([np.fft.irfft(1j * gain * xh * np.exp(-1j * k * (xi - X_PADDLE)), t.size)
                     for xi in x])
     keep = (t >= 0.0) & (t <= t_end)
@@ -170,25 +177,21 @@ def main() -> None:
     ap.add_argument("--heights", action="store_true",
                     help="after the table, each run's fitted H (mm) at every gauge")
     args = ap.parse_args()
-    runs: list[tuple[str, np.ndarray]] = []
-    k = sph.wavenumber(T, D)
-    wavelength = 2.0 * math.pi / k
-    kd = k * D
-    cg = 0.5 * (1.0 + 2.0 * kd / math.sinh(2.0 * kd)) * wavelength / T
-    print(f"T = {T} s, d = {D} m, H = {H} m, lambda = {wavelength:.3f} m, c_g = {cg:.3f} m/s; "
-          f"gauges x = {X_FIRST} .. {X_FIRST + 2 * wavelength:.2f} m every lambda/8")
-    nml, window = flume(args.dx[0], args.settings[0], wavelength, cg, args.settle, args.window)
-    x = np.asarray(nml["output"]["gauges_x"])
-    lin = decay(x, *linear_records(x, window[1], H / sph.wavemaker_transfer("piston", T, D)),
-                window, wavelength)
-    print(f"window {window[0]:.2f}-{window[1]:.2f} s; flume {nml['domain']['xmax']:.2f} m; "
+    runs: list[tuple[str, np.ndarray, list[tuple[float, float]]]] = []
+    print(f"T = {T} s, d = {D} m, H = {H} m, lambda = {WAVELENGTH:.3f} m, c_g = {CG:.3f} m/s; "
+          f"gauges x = {X_FIRST} .. {X_GAUGES[-1]:.2f} m every lambda/8")
+    t0, t1, x_end = measurement(args.settle, args.window)
+    window = (t0, t1)
+    stroke = H / sph.wavemaker_transfer("piston", T, D)
+    lin = decay(X_GAUGES, *linear_records(X_GAUGES, window[1], stroke), window, WAVELENGTH)
+    print(f"window {window[0]:.2f}-{window[1]:.2f} s; flume {x_end:.2f} m; "
           f"inviscid linear theory over it: loss over 2 lambda {100 * lin['loss2']:+.2f} %")
     print("| dx (m) | setting | H/dx | H at x = 0.5 m (mm) | loss over 2 lambda | loss per lambda "
           "| linear theory, same window | mean level (mm) | particles | wall (s) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for dx in args.dx:
         for setting in args.settings:
-            nml, window = flume(dx, setting, wavelength, cg, args.settle, args.window)
+            nml, window = flume(dx, setting, args.settle, args.window)
             for group, keys in cases.parse_overrides(args.overrides, "sph").items():
                 nml[group].update(keys)
             counts = sph.count_particles(sph.load_namelist(nml))
@@ -202,14 +205,14 @@ def main() -> None:
                 args.keep.mkdir(parents=True, exist_ok=True)
                 ds[["eta_gauge", "x_gauge"]].to_netcdf(args.keep / f"decay_dx{dx}_{setting}.nc")
             fit = decay(ds.x_gauge.values, ds.time_gauge.values, ds.eta_gauge.values, window,
-                        wavelength)
+                        WAVELENGTH)
             n = counts["fluid"] + counts["fixed"] + counts["moving"]
             print(f"| {dx} | {setting} | {H / dx:.0f} | {1e3 * fit['h'][0]:.1f} "
                   f"| {100 * fit['loss2']:.1f} % | {100 * fit['loss1']:.1f} % "
                   f"| {100 * lin['loss2']:+.1f} % | {1e3 * fit['mean'].mean():+.2f} | {n} "
                   f"| {wall:.0f} |", flush=True)
             trend = period_losses(ds.x_gauge.values, ds.time_gauge.values, ds.eta_gauge.values,
-                                  wavelength)
+                                  WAVELENGTH)
             runs.append((f"dx = {dx} {setting}", fit["h"], trend))
     if args.heights:
         for name, hs, trend in runs:
