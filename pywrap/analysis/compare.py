@@ -463,6 +463,11 @@ class _Incident:
     sep: tuple[reflection.Separated, reflection.Separated] | None  # (boussinesq, sph)
 
 
+def _lag_of_phase(dphi: np.ndarray | float, T: float) -> np.ndarray | float:
+    """Time lag of a phase difference phi_SPH - phi_B, within half a period (s)."""
+    return (dphi / (2 * math.pi) * T + 0.5 * T) % T - 0.5 * T
+
+
 def _incident_wave(bous: xr.Dataset, sph: xr.Dataset, c: _Common,
                    flat_gauges: Sequence[float], match: matching.Match | None,
                    dt_out: float) -> _Incident:
@@ -473,7 +478,7 @@ def _incident_wave(bous: xr.Dataset, sph: xr.Dataset, c: _Common,
     jf = [int(np.argmin(np.abs(x - v))) for v in xf]
     fit_b = _fits(tw, [c.eta_b[win][:, j] for j in jf], T).reshape(-1, 2)
     fit_s = _fits(tw, [c.eta_s[win][:, j] for j in jf], T).reshape(-1, 2)
-    flat_lag = ((fit_s[:, 1] - fit_b[:, 1]) / (2 * math.pi) * T + 0.5 * T) % T - 0.5 * T
+    flat_lag = _lag_of_phase(fit_s[:, 1] - fit_b[:, 1], T)
     x_ref = match.x_ref if match is not None else matching.X_REF
     j_ref = int(np.argmin(np.abs(x - x_ref)))
     e0, e1 = _early_window(bous, sph, c.geo, T, float(x[j_ref]))
@@ -499,8 +504,7 @@ def _separated_vars(inc: _Incident, x_ref: float, T: float) -> dict[str, tuple]:
     if inc.sep is None:
         return {}
     sb, ss = inc.sep
-    lag = ((ss.incident_phase(x_ref) - sb.incident_phase(x_ref)) / (2 * math.pi) * T
-           + 0.5 * T) % T - 0.5 * T
+    lag = _lag_of_phase(ss.incident_phase(x_ref) - sb.incident_phase(x_ref), T)
     where = "at the flat-bed gauges over the window (Mansard & Funke 1980)"
     return {
         "incident_height_separated": ("model", [sb.incident_height, ss.incident_height],
