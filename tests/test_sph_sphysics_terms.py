@@ -4,6 +4,8 @@ from the formula of SPHysics' source (the file named in each test):
 - Monaghan (2000) tensile correction on one pair (celij_BC_Dalrymple_2D.f, getdata_2D.f);
 - no boundary-boundary pairs (ac_2D.f);
 - XSPH with dynamic wall particles (celij_BC_Dalrymple_2D.f);
+- the artificial viscosity of fluid-wall pairs (celij_BC_Dalrymple_2D.f) and its factor
+  visco_bound_factor (DualSPHysics' ViscoBoundFactor);
 - laminar viscosity of Lo & Shao (2002) (viscosity_laminar_2D.f), exclusive of the artificial;
 - density floor of dynamic wall particles, every ndt_DBCPerform steps (step_symplectic_2D.f);
 - the symplectic step with two evaluations and the smaller of the two time-step limits
@@ -124,6 +126,51 @@ def test_xsph_with_dynamic_wall_particles(xsph_walls: bool) -> None:
     expected = eps * np.sum(2 * 1000.0 * dx * dx / 2000.0 * 0.2 * wk) if xsph_walls else 0.0
     assert out["xu"][0] == pytest.approx(expected, rel=1e-4, abs=1e-15)
     assert out["xw"][0] == 0.0
+
+
+@pytest.mark.parametrize("factor", [1.0, 0.5, 0.0])
+def test_artificial_viscosity_of_wall_pairs(factor: float) -> None:
+    """A fluid particle 0.8 h above a fixed wall line, moving down at 0.2 m/s and along it
+    at 0.1 m/s: the viscous part of its acceleration (alpha = 0.1 minus alpha = 0) is
+    -sum_w m_w Pi_fw F_fw r_fw, Pi = -alpha c0 mu / rho, mu = h v.r / (r^2 + 0.01 h^2)
+    over the approaching wall particles (SPHysics), times visco_bound_factor; the same
+    between two fluid particles is unchanged by the factor."""
+    on = _nml({"physics.alpha_visc": 0.1, "physics.visco_bound_factor": factor})
+    off = _nml({"physics.alpha_visc": 0.0, "physics.visco_bound_factor": factor})
+    h, dx = on["domain"]["h"], on["domain"]["dx"]
+    c0 = sph.sound_speed(on)
+    xb = np.arange(-0.1, 0.1 + 1e-9, dx)
+    xf, zf = 0.003, 0.8 * h
+    x = np.concatenate([[xf], xb])
+    z = np.concatenate([[zf], np.zeros(xb.size)])
+    kind = np.concatenate([[FLUID], np.full(xb.size, FIXED)])
+    u = np.concatenate([[0.1], np.zeros(xb.size)])
+    w = np.concatenate([[-0.2], np.zeros(xb.size)])
+    visc = {k: _rates(on, x, z, u=u, w=w, kind=kind)[k][0]
+            - _rates(off, x, z, u=u, w=w, kind=kind)[k][0] for k in ("ax", "az")}
+    m = 1000.0 * dx * dx
+    ax = az = 0.0
+    for xw in xb:
+        rx, rz = xf - xw, zf
+        r2 = rx * rx + rz * rz
+        if r2 >= (2 * h) ** 2:
+            continue
+        mu = min(h * (0.1 * rx - 0.2 * rz) / (r2 + 0.01 * h * h), 0.0)
+        pi = -0.1 * c0 * mu / 1000.0
+        f = _kernel(1, np.sqrt(r2), h)[1]
+        ax -= m * pi * f * rx
+        az -= m * pi * f * rz
+    assert visc["ax"] == pytest.approx(factor * ax, rel=1e-4, abs=1e-12)
+    assert visc["az"] == pytest.approx(factor * az, rel=1e-4, abs=1e-12)
+    assert az > 0.0  # the wall brakes the approach
+    # two fluid particles approaching: the factor does not enter
+    pair = {"u": [0.0, 0.0], "w": [-0.2, 0.0]}
+    fluid = (_rates(on, [0.0, 0.0], [0.8 * h, 0.0], **pair)["az"][0]
+             - _rates(off, [0.0, 0.0], [0.8 * h, 0.0], **pair)["az"][0])
+    ref = _nml({"physics.alpha_visc": 0.1})
+    fluid_ref = (_rates(ref, [0.0, 0.0], [0.8 * h, 0.0], **pair)["az"][0]
+                 - _rates(_nml(), [0.0, 0.0], [0.8 * h, 0.0], **pair)["az"][0])
+    assert fluid == fluid_ref != 0.0
 
 
 def test_laminar_viscosity_lo_shao() -> None:

@@ -162,8 +162,8 @@ contains
                       stride, use_list, size(rt%vlist), rt%vstart, rt%vsplit, rt%vlist, rt%xs, rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%wm, rt%ir, &
                       rt%pr2, rt%cs, rt%fl, rt%kp, rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, &
                       rt%tc, repulsive, sps, viscous, s%lo_shao, h, s%alpha_visc, &
-                      s%beta_visc, eta2, s%nu, s%nu_wall, s%dx, s%c0, s%g, s%h_swl, xwall, &
-                      tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp)
+                      s%beta_visc, eta2, s%nu, s%nu_wall, s%visco_bound, s%dx, s%c0, s%g, &
+                      s%h_swl, xwall, tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp)
     !$omp barrier
     ! removed particles have no rates
     !$omp do schedule(static)
@@ -402,8 +402,8 @@ contains
   subroutine pair_block(lo, hi, na, nstart, start, cell, stride, use_list, nlist, vstart, &
                         vsplit, vlist, xs, zs, us, ws, rs, ms, wm, &
                         ir, pr2, cs, fl, kp, nxs, nzs, txx, txz, tzz, tc, repulsive, sps, &
-                        viscous, lo_shao, h, alpha, beta, eta2, nu, nu_wall, dx, c0, g, h_swl, &
-                        xwall, tab, maxc, acc, vmax, ddp)
+                        viscous, lo_shao, h, alpha, beta, eta2, nu, nu_wall, vbf, dx, c0, g, &
+                        h_swl, xwall, tab, maxc, acc, vmax, ddp)
     integer, intent(in) :: lo, hi, na, nstart, start(0:nstart - 1), cell(na), stride, maxc, &
                            nlist, vstart(na + 1), vsplit(na), vlist(nlist)
     logical, intent(in) :: use_list
@@ -411,7 +411,7 @@ contains
                             pr2(na), cs(na), fl(na), kp(na), nxs(na), nzs(na), txx(na), &
                             txz(na), tzz(na), tc(na)
     logical, intent(in) :: repulsive, sps, viscous, lo_shao
-    real(dp), intent(in) :: h, alpha, beta, eta2, nu, nu_wall, dx, c0, g, h_swl, xwall
+    real(dp), intent(in) :: h, alpha, beta, eta2, nu, nu_wall, vbf, dx, c0, g, h_swl, xwall
     type(kernel_table), intent(in) :: tab
     real(dp), intent(inout) :: acc(NQ, na), vmax
     type(diffusion_params), intent(in) :: ddp   ! density diffusion (density_diffusion.f90)
@@ -614,14 +614,15 @@ contains
           acc(QDR, sb) = acc(QDR, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
                                                                         -drz, fk, wma)
         end if
-        ! (eqs. 14-15) Monaghan artificial viscosity, for approaching pairs only
+        ! (eqs. 14-15) Monaghan artificial viscosity, for approaching pairs only, times
+        ! vbf (DualSPHysics' ViscoBoundFactor; 1 in SPHysics)
         mu = h * vr / (r2 + eta2)
         sum_mu = max(sum_mu, abs(mu))
         acc(QMU, sb) = max(acc(QMU, sb), abs(mu))
         vmx = max(vmx, mu)
         mu = min(mu, 0.0_dp)
         rsum = 1.0_dp / (ra + rs(sb))
-        pia = (-alpha * 0.5_dp * (ca + cs(sb)) * mu + beta * mu * mu) * 2.0_dp * rsum
+        pia = vbf * (-alpha * 0.5_dp * (ca + cs(sb)) * mu + beta * mu * mu) * 2.0_dp * rsum
         ! Monaghan (2000) tensile term; with dynamic walls on fluid-wall pairs too (SPHysics
         ! celij_BC_Dalrymple); repulsive walls carry no mass here (wm = 0)
         fab = wk * iwr
@@ -651,7 +652,8 @@ contains
           fzb = fzb - ms(sb) * ir(sb) * nuab * dvz
         else if (viscous .and. lo_shao) then
           ! dynamic walls, SPHysics' laminar viscosity (Lo & Shao 2002) with the fluid's nu
-          nuab = 4.0_dp * nu * fk * r2 * rsum / (r2 + eta2)
+          ! (times vbf, as DualSPHysics)
+          nuab = 4.0_dp * vbf * nu * fk * r2 * rsum / (r2 + eta2)
           fxa = fxa + wm(sb) * nuab * dvx
           fza = fza + wm(sb) * nuab * dvz
           fxb = fxb - wma * nuab * dvx

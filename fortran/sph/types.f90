@@ -57,6 +57,7 @@ module sph_types
     real(dp) :: beta_visc = 0.0_dp
     real(dp) :: nu = 0.0_dp             ! laminar kinematic viscosity (0 = off)
     real(dp) :: nu_wall = 0.0_dp        ! fluid-wall viscosity of repulsive boundaries
+    real(dp) :: visco_bound = 1.0_dp    ! factor of the viscous terms of fluid-wall pairs
     logical :: sps = .false.
     real(dp) :: cs_sps = 0.12_dp        ! Smagorinsky constant
     real(dp) :: ci_sps = 0.0066_dp      ! isotropic (Yoshizawa) constant
@@ -116,6 +117,7 @@ contains
     s%beta_visc = ropt(ROPT_BETA_VISC)
     s%nu = ropt(ROPT_NU)
     s%nu_wall = ropt(ROPT_NU_WALL)
+    s%visco_bound = ropt(ROPT_VISCO_BOUND)
     s%cs_sps = ropt(ROPT_CS_SPS)
     s%ci_sps = ropt(ROPT_CI_SPS)
     s%eps_xsph = ropt(ROPT_EPS_XSPH)

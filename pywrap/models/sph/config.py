@@ -91,6 +91,10 @@ SPH_SCHEMA: Schema = {
         "beta_visc": Param(F, 0.0, "Monaghan artificial viscosity beta", "", lo=0.0, hi=4.0),
         "nu": Param(F, 0.0, "laminar kinematic viscosity (0: off)", "m2 s-1", lo=0.0, hi=1.0),
         "nu_wall": Param(F, 0.0, "fluid-wall laminar viscosity", "m2 s-1", lo=0.0, hi=1.0),
+        "visco_bound_factor": Param(F, 1.0, "factor of the artificial viscosity (and of the "
+                                    "Lo & Shao nu) between fluid and dynamic wall particles: "
+                                    "DualSPHysics' ViscoBoundFactor (1: SPHysics, 0: no "
+                                    "viscous wall friction)", "", lo=0.0, hi=10.0),
         "sps": Param("bool", False, "SPS (Smagorinsky LES) turbulence with viscosity = "
                      "combined (laminar_sps has it always)"),
         "cs_sps": Param(F, 0.12, "Smagorinsky constant", "", lo=0.0, hi=1.0),
