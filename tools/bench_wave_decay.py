@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from pywrap import cases, sph
+from pywrap import sph
 from pywrap.analysis import matching
 
 T, D, H = 1.4, 0.18, 0.02
@@ -192,11 +192,9 @@ def main() -> None:
     for dx in args.dx:
         for setting in args.settings:
             nml, window = flume(dx, setting, args.settle, args.window)
-            for group, keys in cases.parse_overrides(args.overrides, "sph").items():
-                nml[group].update(keys)
-            counts = sph.count_particles(sph.load_namelist(nml))
+            counts = sph.count_particles(sph.load_namelist(nml, args.overrides))
             t_start = time.perf_counter()
-            ds = sph.run(nml, progress=Ticker(t_start))
+            ds = sph.run(nml, args.overrides, progress=Ticker(t_start))
             wall = time.perf_counter() - t_start
             if ds.attrs["run_status"] != "completed":
                 print(f"| {dx} | {setting} | - | run stopped: {ds.attrs['run_status']} |")
