@@ -17,14 +17,14 @@ assert _SPEC is not None and _SPEC.loader is not None
 bench = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(bench)
 
-WAVELENGTH = 1.745  # m: the benchmark's (T = 1.4 s, d = 0.18 m)
+WAVELENGTH = bench.WAVELENGTH  # m: the benchmark's (T = 1.4 s, d = 0.18 m), 1.745
 
 
 def records(loss2: float, h0: float, mean: float, seed: int) -> tuple:
     """Progressive wave of height h0 exp(-kappa x) with 1 - exp(-2 kappa lambda) = loss2, at
     the benchmark's 17 gauges, sampled every 0.02 s, plus 0.2 mm of noise and a mean level."""
     kappa = -math.log(1.0 - loss2) / (2.0 * WAVELENGTH)
-    x = bench.X_FIRST + WAVELENGTH / 8.0 * np.arange(17)
+    x = bench.X_GAUGES
     t = np.arange(0.0, 10.0, 0.02)
     k, om = 2.0 * math.pi / WAVELENGTH, 2.0 * math.pi / bench.T
     amp = 0.5 * h0 * np.exp(-kappa * (x - x[0]))
