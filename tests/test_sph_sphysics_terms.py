@@ -4,6 +4,8 @@ from the formula of SPHysics' source (the file named in each test):
 - Monaghan (2000) tensile correction on one pair (celij_BC_Dalrymple_2D.f, getdata_2D.f);
 - no boundary-boundary pairs (ac_2D.f);
 - XSPH with dynamic wall particles (celij_BC_Dalrymple_2D.f);
+- the fluid's continuity with dynamic wall particles (celij_BC_Dalrymple_2D.f) and our
+  continuity_walls off;
 - the artificial viscosity of fluid-wall pairs (celij_BC_Dalrymple_2D.f) and its factor
   visco_bound_factor (DualSPHysics' ViscoBoundFactor);
 - laminar viscosity of Lo & Shao (2002) (viscosity_laminar_2D.f), exclusive of the artificial;
@@ -126,6 +128,32 @@ def test_xsph_with_dynamic_wall_particles(xsph_walls: bool) -> None:
     expected = eps * np.sum(2 * 1000.0 * dx * dx / 2000.0 * 0.2 * wk) if xsph_walls else 0.0
     assert out["xu"][0] == pytest.approx(expected, rel=1e-4, abs=1e-15)
     assert out["xw"][0] == 0.0
+
+
+@pytest.mark.parametrize("walls", [True, False])
+def test_continuity_with_dynamic_wall_particles(walls: bool) -> None:
+    """A fluid particle 0.8 h above a fixed wall line, moving down at 0.2 m/s and along it
+    at 0.1 m/s: its density rate is sum_w m_w v_fw . grad_f W_fw over the wall particles
+    (SPHysics, B.1), 0 with continuity_walls off (ours); each wall particle's own rate is
+    m_f v_wf . grad_w W_wf either way."""
+    nml = _nml({"physics.continuity_walls": walls})
+    h, dx = nml["domain"]["h"], nml["domain"]["dx"]
+    xb = np.arange(-0.1, 0.1 + 1e-9, dx)
+    xf, zf, uf, wf = 0.003, 0.8 * h, 0.1, -0.2
+    x = np.concatenate([[xf], xb])
+    z = np.concatenate([[zf], np.zeros(xb.size)])
+    kind = np.concatenate([[FLUID], np.full(xb.size, FIXED)])
+    u = np.concatenate([[uf], np.zeros(xb.size)])
+    w = np.concatenate([[wf], np.zeros(xb.size)])
+    out = _rates(nml, x, z, u=u, w=w, kind=kind)
+    m = 1000.0 * dx * dx
+    r = np.hypot(xf - xb, zf)
+    f = np.array([_kernel(1, ri, h)[1] if ri < 2 * h else 0.0 for ri in r])
+    vr = uf * (xf - xb) + wf * zf   # v_fw . r_fw, the same for the wall particle's rate
+    expected = np.sum(m * f * vr) if walls else 0.0
+    assert expected > 0.0 or not walls  # approaching walls compress the fluid particle
+    assert out["drho"][0] == pytest.approx(expected, rel=1e-4, abs=1e-12)
+    assert out["drho"][1:] == pytest.approx(m * f * vr, rel=1e-4, abs=1e-12)
 
 
 @pytest.mark.parametrize("factor", [1.0, 0.5, 0.0])

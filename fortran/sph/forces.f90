@@ -90,7 +90,8 @@ contains
     type(rates), intent(inout) :: rt
     integer :: na, sa, i, nt, tid, stride, it
     logical :: repulsive, dynamic, sps, viscous, use_list
-    real(dp) :: q(NQ), eta2, pbnd, dtcv, fmax, h, delta_sps, vmx, csx, xwall, ftens, fa, fam
+    real(dp) :: q(NQ), eta2, pbnd, dtcv, fmax, h, delta_sps, vmx, csx, xwall, cwall, ftens, fa, &
+                fam
     type(diffusion_params) :: ddp
 
 
@@ -124,6 +125,9 @@ contains
     ! XSPH partners: dynamic wall particles too (SPHysics celij_BC_Dalrymple), unless
     ! xsph_walls is off; never repulsive ones
     xwall = merge(1.0_dp, 0.0_dp, dynamic .and. s%xsph_walls)
+    ! fluid's continuity partners: dynamic wall particles too (SPHysics), unless
+    ! continuity_walls is off (repulsive ones carry no mass there anyway)
+    cwall = merge(1.0_dp, 0.0_dp, s%continuity_walls)
     ! tensile correction where the kernel has one (SPHysics: cubic, Gaussian)
     ftens = merge(1.0_dp, 0.0_dp, s%tensile .and. tab%inv_wref > 0.0_dp)
 
@@ -163,7 +167,7 @@ contains
                       rt%pr2, rt%cs, rt%fl, rt%kp, rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, &
                       rt%tc, repulsive, sps, viscous, s%lo_shao, h, s%alpha_visc, &
                       s%beta_visc, eta2, s%nu, s%nu_wall, s%visco_bound, s%dx, s%c0, s%g, &
-                      s%h_swl, xwall, tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp)
+                      s%h_swl, xwall, cwall, tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp)
     !$omp barrier
     ! removed particles have no rates
     !$omp do schedule(static)
@@ -403,7 +407,7 @@ contains
                         vsplit, vlist, xs, zs, us, ws, rs, ms, wm, &
                         ir, pr2, cs, fl, kp, nxs, nzs, txx, txz, tzz, tc, repulsive, sps, &
                         viscous, lo_shao, h, alpha, beta, eta2, nu, nu_wall, vbf, dx, c0, g, &
-                        h_swl, xwall, tab, maxc, acc, vmax, ddp)
+                        h_swl, xwall, cwall, tab, maxc, acc, vmax, ddp)
     integer, intent(in) :: lo, hi, na, nstart, start(0:nstart - 1), cell(na), stride, maxc, &
                            nlist, vstart(na + 1), vsplit(na), vlist(nlist)
     logical, intent(in) :: use_list
@@ -411,7 +415,8 @@ contains
                             pr2(na), cs(na), fl(na), kp(na), nxs(na), nzs(na), txx(na), &
                             txz(na), tzz(na), tc(na)
     logical, intent(in) :: repulsive, sps, viscous, lo_shao
-    real(dp), intent(in) :: h, alpha, beta, eta2, nu, nu_wall, vbf, dx, c0, g, h_swl, xwall
+    real(dp), intent(in) :: h, alpha, beta, eta2, nu, nu_wall, vbf, dx, c0, g, h_swl, xwall, &
+                            cwall
     type(kernel_table), intent(in) :: tab
     real(dp), intent(inout) :: acc(NQ, na), vmax
     type(diffusion_params), intent(in) :: ddp   ! density diffusion (density_diffusion.f90)
@@ -606,9 +611,10 @@ contains
         wk = tab%wf(1, it) + ts * (tab%wf(1, it + 1) - tab%wf(1, it))
         fk = tab%wf(2, it) + ts * (tab%wf(2, it + 1) - tab%wf(2, it))
         vr = dvx * drx + dvz * drz
-        ! (B.1) d rho_a/dt = sum_b m_b v_ab . grad_a W_ab (and the same for b)
-        sum_dr = sum_dr + wm(sb) * fk * vr
-        acc(QDR, sb) = acc(QDR, sb) + wma * fk * vr
+        ! (B.1) d rho_a/dt = sum_b m_b v_ab . grad_a W_ab (and the same for b); the fluid
+        ! partner's term times cwall (continuity_walls), the wall's own always
+        sum_dr = sum_dr + (1.0_dp - fla + fla * cwall) * wm(sb) * fk * vr
+        acc(QDR, sb) = acc(QDR, sb) + (1.0_dp - fl(sb) + fl(sb) * cwall) * wma * fk * vr
         if (ddp%walls) then   ! delta-SPH with wall neighbours, fluid partner only
           sum_dr = sum_dr + fla * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
           acc(QDR, sb) = acc(QDR, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &

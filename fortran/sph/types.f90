@@ -50,6 +50,7 @@ module sph_types
     logical :: lo_shao = .false.        ! laminar term in SPHysics' (Lo & Shao 2002) form
     logical :: tensile = .true.         ! Monaghan (2000) tensile correction (cubic, Gaussian)
     logical :: xsph_walls = .true.      ! dynamic wall particles in the XSPH sum
+    logical :: continuity_walls = .true. ! dynamic wall particles in the fluid's continuity
     integer :: dbc_every = 1            ! SPHysics' ndt_DBCPerform
     logical :: dbc_floor = .true.       ! dynamic wall density floored at rho0
     real(dp) :: dt_initial = 0.0_dp     ! first step (0: the limit of the initial state)
@@ -139,6 +140,7 @@ contains
     s%viscosity = iopt(IOPT_VISCOSITY)
     s%tensile = iopt(IOPT_TENSILE) /= 0
     s%xsph_walls = iopt(IOPT_XSPH_WALLS) /= 0
+    s%continuity_walls = iopt(IOPT_CONTINUITY_WALLS) /= 0
     s%dbc_every = max(iopt(IOPT_DBC_EVERY), 1)
     s%dbc_floor = iopt(IOPT_DBC_FLOOR) /= 0
     s%dt_initial = ropt(ROPT_DT_INITIAL)

@@ -102,6 +102,10 @@ SPH_SCHEMA: Schema = {
         "eps_xsph": Param(F, 0.5, "XSPH epsilon (eq. 13)", "", lo=0.0, hi=1.0),
         "xsph_walls": Param("bool", True, "dynamic wall particles in the XSPH sum, with their "
                             "own velocity, as SPHysics (.false.: fluid neighbours only, ours)"),
+        "continuity_walls": Param("bool", True, "dynamic wall particles in the fluid's "
+                                  "continuity sum, as SPHysics (.false.: fluid neighbours "
+                                  "only, ours; the walls' own density still follows the "
+                                  "fluid)"),
         "tensile_correction": Param("bool", True, "Monaghan (2000) tensile correction with "
                                     "the cubic and Gaussian kernels, as SPHysics"),
         "dbc_floor": Param("bool", True, "dynamic wall particles' density floored at rho0 in "

@@ -207,6 +207,7 @@ def _pack_options(nml: dict[str, dict[str, Any]]) -> tuple[np.ndarray, np.ndarra
         "viscosity": VISCOSITIES.index(ph["viscosity"]) + 1,
         "tensile": int(ph["tensile_correction"]),
         "xsph_walls": int(ph["xsph_walls"]),
+        "continuity_walls": int(ph["continuity_walls"]),
         "dbc_every": nu["dbc_every"],
         "dbc_floor": int(ph["dbc_floor"]),
         "dd_kind": DENSITY_DIFFUSIONS.index(ph["density_diffusion"]),
