@@ -41,7 +41,8 @@ def _lattice_rates(dd: str, uniform: bool, eps: float = 0.0):
     st.rho[a] += eps
     iopt, ropt = sph._pack_options(nml)
     ax, az, drho, *_ = sph._api().evaluate_rates(st.x, st.z, st.u, st.w, st.rho, st.mass,
-                                                 st.kind, st.nx, st.nz, iopt, ropt)
+                                                 st.kind, st.nx, st.nz, st.depth, iopt,
+                                                 ropt)
     return nml, st, a, drho
 
 

@@ -51,7 +51,8 @@ def _wall_rates(psi: float, x_along: float = 0.0, u: float = 0.0, w: float = 0.0
     nml["physics"].update(nu=0.0, nu_wall=nu_wall, sps=False, viscosity="combined")
     nml["domain"]["zmin"] = -0.1
     iopt, ropt = sph._pack_options(nml)
-    ax, az, *_ = sph._api().evaluate_rates(x, z, uu, ww, rhos, mass, kind, nx, nz, iopt, ropt)
+    ax, az, *_ = sph._api().evaluate_rates(x, z, uu, ww, rhos, mass, kind, nx, nz,
+                                           np.zeros(len(x)), iopt, ropt)
     return float(ax[0]), float(az[0])
 
 

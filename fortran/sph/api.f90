@@ -9,7 +9,7 @@
 !         wall particles (0/1), 13 dbc_every, 14 dynamic wall density floor (0/1),
 !         15 density diffusion (0 none, 1 Molteni, 2 Fourtakas, 3 Fourtakas full),
 !         16 active wave absorption (0/1), 17 dynamic wall particles in the fluid's
-!         continuity (0/1)
+!         continuity (0/1), 18 dynamic wall density (0 continuity, 1 mDBC)
 !   ropt: 1 h, 2 dx, 3 rho0, 4 c0, 5 gamma, 6 g, 7 alpha_visc, 8 beta_visc, 9 nu, 10 nu_wall,
 !         11 cs_sps, 12 ci_sps, 13 eps_xsph, 14 cfl, 15 dt_fixed, 16 xmin, 17 xmax, 18 zmin,
 !         19 zmax, 20 h_swl, 21 z_swl, 22 rho_band, 23 wm_stroke, 24 wm_omega, 25 wm_phase,
@@ -30,20 +30,22 @@ module sph_api
   use sph_free_surface, only: position_divergence, surface_elevation, surface_elevation_kernel, &
                               surface_elevation_volume
   use sph_density_filter, only: density_filter
+  use sph_mdbc, only: mdbc_densities
   !$ use omp_lib, only: omp_get_max_threads
   implicit none
 contains
 
   ! Step the particle state from t to t_stop (see integrators.f90).
-  subroutine advance(n, x, z, u, w, rho, mass, kind, nxb, nzb, xr, zr, nxr, nzr, iopt, ropt, &
+  subroutine advance(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, xr, zr, nxr, nzr, iopt, &
+                     ropt, &
                      t, t_stop, dt_last, dt_next, step, max_steps, nremoved, work_bnd, absorb, &
                      ierr, &
                      errmsg)
     integer, intent(in) :: n, max_steps
     real(dp), intent(inout) :: x(n), z(n), u(n), w(n), rho(n), nxb(n), nzb(n)
-    real(dp), intent(in) :: mass(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
+    real(dp), intent(in) :: mass(n), dwall(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
     integer, intent(inout) :: kind(n)
-    integer, intent(in) :: iopt(17)
+    integer, intent(in) :: iopt(18)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(inout) :: t, dt_last, dt_next, work_bnd, absorb(5)
     integer, intent(inout) :: step, nremoved
@@ -51,7 +53,7 @@ contains
     character(len=256), intent(out) :: errmsg
     type(sph_settings) :: s
     call unpack_settings(iopt, ropt, s)
-    call advance_state(n, x, z, u, w, rho, mass, kind, nxb, nzb, xr, zr, nxr, nzr, s, &
+    call advance_state(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, xr, zr, nxr, nzr, s, &
                        t, t_stop, dt_last, dt_next, step, max_steps, nremoved, work_bnd, absorb, &
                        ierr, &
                        errmsg)
@@ -60,21 +62,23 @@ contains
   ! Rates (dv/dt, drho/dt, the XSPH velocity) of the current state, for tests (search option
   ! iopt(4)); with SPS the stress comes from this state too (a first evaluation computes it).
   ! fa_sph, cs_max, mu_max: the quantities of SPHysics' time-step limits (forces.f90).
-  subroutine evaluate_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, iopt, ropt, ax, az, &
-                            drho, dt_cv, fmax, xu, xw, fa_sph, cs_max, mu_max)
+  subroutine evaluate_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, iopt, ropt, ax, &
+                            az, drho, dt_cv, fmax, xu, xw, fa_sph, cs_max, mu_max)
     integer, intent(in) :: n, kind(n)
-    real(dp), intent(in) :: x(n), z(n), u(n), w(n), rho(n), mass(n), nxb(n), nzb(n)
-    integer, intent(in) :: iopt(17)
+    real(dp), intent(in) :: x(n), z(n), u(n), w(n), rho(n), mass(n), nxb(n), nzb(n), dwall(n)
+    integer, intent(in) :: iopt(18)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(out) :: ax(n), az(n), drho(n), dt_cv, fmax, xu(n), xw(n), fa_sph, &
                              cs_max, mu_max
     type(sph_settings) :: s
     type(kernel_table) :: tab
     type(rates) :: rt
+    real(dp) :: rw(n)   ! rho with the wall densities of mDBC
     call unpack_settings(iopt, ropt, s)
     call build_kernel_table(s%kernel, s%h, tab)
-    call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
-    if (s%sps) call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+    rw = rho
+    call compute_rates(n, x, z, u, w, rw, mass, kind, nxb, nzb, dwall, s, tab, rt)
+    if (s%sps) call compute_rates(n, x, z, u, w, rw, mass, kind, nxb, nzb, dwall, s, tab, rt)
     ax = rt%ax
     az = rt%az
     drho = rt%drho
@@ -131,7 +135,7 @@ contains
                           floor_z, x_lo, x_hi, eta, divr)
     integer, intent(in) :: n, kind(n), min_nb, ng, method
     real(dp), intent(in) :: x(n), z(n), rho(n), mass(n), xg(ng), dxg, floor_z(ng), x_lo, x_hi
-    integer, intent(in) :: iopt(17)
+    integer, intent(in) :: iopt(18)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(out) :: eta(ng), divr(n)
     type(sph_settings) :: s
@@ -162,7 +166,7 @@ contains
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), mass(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(17)
+    integer, intent(in) :: iopt(18)
     real(dp), intent(in) :: ropt(36)
     type(sph_settings) :: s
     type(kernel_table) :: tab
@@ -170,6 +174,21 @@ contains
     call build_kernel_table(s%kernel, s%h, tab)
     call density_filter(n, x, z, rho, mass, kind, s, tab)
   end subroutine shepard
+
+  ! Densities of the dynamic wall particles from their ghost nodes (mDBC, mdbc.f90) of the
+  ! given state, whatever iopt's wall_density; the fluid's unchanged.
+  subroutine mdbc_density(n, x, z, rho, mass, kind, nxb, nzb, dwall, iopt, ropt)
+    integer, intent(in) :: n, kind(n)
+    real(dp), intent(in) :: x(n), z(n), mass(n), nxb(n), nzb(n), dwall(n)
+    real(dp), intent(inout) :: rho(n)
+    integer, intent(in) :: iopt(18)
+    real(dp), intent(in) :: ropt(36)
+    type(sph_settings) :: s
+    type(kernel_table) :: tab
+    call unpack_settings(iopt, ropt, s)
+    call build_kernel_table(s%kernel, s%h, tab)
+    call mdbc_densities(n, x, z, rho, mass, kind, nxb, nzb, dwall, s, tab)
+  end subroutine mdbc_density
 
   ! Number of OpenMP threads the force loop will use (1 without OpenMP).
   subroutine max_threads(nt)

@@ -20,7 +20,8 @@
 module sph_forces
   use pywrap_kinds, only: dp
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, BC_DYNAMIC, &
-                       BC_REPULSIVE, SEARCH_ALL_PAIRS
+                       BC_REPULSIVE, SEARCH_ALL_PAIRS, WALL_MDBC
+  use sph_mdbc, only: mdbc_densities
   use sph_kernels, only: kernel_table, kernel_support
   use sph_eos, only: tait_state
   use sph_neighbours, only: cell_list, build_cell_list
@@ -82,14 +83,17 @@ contains
     cs = kernel_support(s%kernel) * s%h
   end function cell_size
 
-  subroutine compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+  ! With mDBC (wall_density = 'mdbc') the wall particles' densities in rho are first set
+  ! from their ghost nodes (mdbc.f90) and their density rate is zero.
+  subroutine compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
     integer, intent(in) :: n, kind(n)
-    real(dp), intent(in) :: x(n), z(n), u(n), w(n), rho(n), mass(n), nxb(n), nzb(n)
+    real(dp), intent(in) :: x(n), z(n), u(n), w(n), mass(n), nxb(n), nzb(n), dwall(n)
+    real(dp), intent(inout) :: rho(n)
     type(sph_settings), intent(in) :: s
     type(kernel_table), intent(in) :: tab
     type(rates), intent(inout) :: rt
     integer :: na, sa, i, nt, tid, stride, it
-    logical :: repulsive, dynamic, sps, viscous, use_list
+    logical :: repulsive, dynamic, sps, viscous, use_list, mdbc
     real(dp) :: q(NQ), eta2, pbnd, dtcv, fmax, h, delta_sps, vmx, csx, xwall, cwall, ftens, fa, &
                 fam
     type(diffusion_params) :: ddp
@@ -110,6 +114,8 @@ contains
     na = rt%cl%nact
     repulsive = s%boundary == BC_REPULSIVE
     dynamic = s%boundary == BC_DYNAMIC
+    mdbc = dynamic .and. s%wall_density == WALL_MDBC
+    if (mdbc) call mdbc_densities(n, x, z, rho, mass, kind, nxb, nzb, dwall, s, tab)
     sps = s%sps
     viscous = s%nu > 0.0_dp .or. s%nu_wall > 0.0_dp
     h = s%h
@@ -188,8 +194,9 @@ contains
       end do
       i = rt%cl%order(sa)
       rt%crossed(i) = merge(1, 0, q(QCR) > 0.5_dp .and. q(QFR) < 0.5_dp)
-      ! repulsive walls carry no density; dynamic ones do (Crespo et al. 2007)
-      rt%drho(i) = merge(q(QDR), 0.0_dp, rt%fl(sa) /= 0.0_dp .or. dynamic)
+      ! repulsive walls carry no density; dynamic ones do (Crespo et al. 2007), by their
+      ! continuity or, with mDBC, from their ghost nodes
+      rt%drho(i) = merge(q(QDR), 0.0_dp, rt%fl(sa) /= 0.0_dp .or. (dynamic .and. .not. mdbc))
       if (rt%fl(sa) == 0.0_dp) then
         rt%ax(i) = 0.0_dp; rt%az(i) = 0.0_dp; rt%xu(i) = 0.0_dp; rt%xw(i) = 0.0_dp
         rt%txx(i) = 0.0_dp; rt%txz(i) = 0.0_dp; rt%tzz(i) = 0.0_dp

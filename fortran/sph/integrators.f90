@@ -11,7 +11,7 @@
 module sph_integrators
   use pywrap_kinds, only: dp, ERR_OK, ERR_UNSTABLE, ERR_NAN, ERR_STATE, ERR_INPUT, set_error
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, INT_PC, INT_SYMPLECTIC, &
-                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE
+                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE, WALL_MDBC
   use sph_eos, only: tait_sound_speed
   use sph_kernels, only: kernel_table, build_kernel_table
   use sph_forces, only: rates, compute_rates
@@ -55,13 +55,14 @@ contains
     dt = s%cfl * min(dtf, dtc)
   end function time_step_sphysics
 
-  subroutine advance_state(n, x, z, u, w, rho, mass, kind, nxb, nzb, xr, zr, nxr, nzr, s_in, &
+  subroutine advance_state(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, xr, zr, nxr, nzr, &
+                           s_in, &
                            t, t_stop, dt_last, dt_next, step, max_steps, nremoved, work_bnd, &
                            absorb, &
                            ierr, errmsg)
     integer, intent(in) :: n, max_steps
     real(dp), intent(inout) :: x(n), z(n), u(n), w(n), rho(n), nxb(n), nzb(n)
-    real(dp), intent(in) :: mass(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
+    real(dp), intent(in) :: mass(n), dwall(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
     integer, intent(inout) :: kind(n), step, nremoved
     type(sph_settings), intent(in) :: s_in
     real(dp), intent(inout) :: t, dt_last, work_bnd, absorb(5)   ! absorb: see api.f90
@@ -93,9 +94,9 @@ contains
     if (s%integrator == INT_VERLET) allocate(xp(n), zp(n), up(n), wp(n), rp(n))
     if (s%integrator == INT_BEEMAN) allocate(axm(n), azm(n), drm(n), ax0(n), az0(n), dr0(n))
     call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t, x, z, u, w, nxb, nzb)
-    call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+    call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
     ! the SPS stress of an evaluation comes from the previous one: warm it up
-    if (s%sps) call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+    if (s%sps) call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
     nloc = 0
     first_verlet = .true.
     fresh = .true.   ! rt holds the rates of the current state
@@ -111,7 +112,7 @@ contains
         ! last step); their limit bounds the next step, this step is the one the last step
         ! set (dt_initial, or this limit, before the first)
         if (.not. fresh) &
-          call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+          call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
         mu1 = rt%mu_max
         dtp = time_step_sphysics(s, rt%fa_sph, rt%cs_max, mu1)
         dt = dt_next
@@ -167,7 +168,7 @@ contains
         call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
         call finish_step()
         if (ierr /= ERR_OK) return
-        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
 
       case (INT_SYMPLECTIC)
         ! SPHysics v2.2 step_symplectic_2D: rates F^n at x^n (above), half step
@@ -231,7 +232,7 @@ contains
         call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
         call finish_step()
         if (ierr /= ERR_OK) return
-        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
 
       case (INT_BEEMAN)
         ! Beeman (1976): x^{n+1} = x^n + dt V^n + dt^2 (4F^n - F^{n-1})/6, predicted
@@ -257,7 +258,7 @@ contains
         end do
         !$omp end parallel do
         call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
-        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
         !$omp parallel do schedule(static)
         do i = 1, n
           if (kind(i) == KIND_REMOVED) cycle
@@ -304,7 +305,7 @@ contains
       end do
       !$omp end parallel do
       call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + 0.5_dp * dt, x, z, u, w, nxb, nzb)
-      call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+      call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
     end subroutine half_step
 
     ! Full step of both symplectic schemes from the mid-step rates: v^{n+1} = v^n + dt a,
@@ -366,17 +367,18 @@ contains
       end if
       call absorption_step()
       if (nremoved /= nrem0 .and. s%integrator == INT_SYMPLECTIC_SINGLE) then
-        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, s, tab, rt)
+        call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, rt)
       end if
     end subroutine finish_step
 
     ! Density of a dynamic wall particle after an update: floored at rho0 as SPHysics'
-    ! step routines (Hughes & Graham 2009), unless dbc_floor is off.
+    ! step routines (Hughes & Graham 2009), unless dbc_floor is off; with mDBC the density
+    ! set at the last evaluation (its rate is zero), not floored (DualSPHysics).
     pure function wall_rho(r) result(v)
       real(dp), intent(in) :: r
       real(dp) :: v
       v = r
-      if (s%dbc_floor) v = max(r, s%rho0)
+      if (s%dbc_floor .and. s%wall_density /= WALL_MDBC) v = max(r, s%rho0)
     end function wall_rho
 
     ! The absorption state from absorb (d_0 of the state at the first call).

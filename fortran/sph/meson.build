@@ -9,6 +9,7 @@ sph_sources = files(
   'sps.f90',
   'boundaries.f90',
   'density_diffusion.f90',
+  'mdbc.f90',
   'forces.f90',
   'wave_absorption.f90',
   'wavemaker.f90',

@@ -4,7 +4,7 @@
 module sph_options
   implicit none
   private
-  integer, parameter, public :: NIOPT = 17, NROPT = 36
+  integer, parameter, public :: NIOPT = 18, NROPT = 36
   integer, parameter, public :: IOPT_KERNEL = 1
   integer, parameter, public :: IOPT_BOUNDARY = 2
   integer, parameter, public :: IOPT_INTEGRATOR = 3
@@ -22,6 +22,7 @@ module sph_options
   integer, parameter, public :: IOPT_DD_KIND = 15
   integer, parameter, public :: IOPT_WM_ABSORB = 16
   integer, parameter, public :: IOPT_CONTINUITY_WALLS = 17
+  integer, parameter, public :: IOPT_WALL_DENSITY = 18
   integer, parameter, public :: ROPT_H = 1
   integer, parameter, public :: ROPT_DX = 2
   integer, parameter, public :: ROPT_RHO0 = 3

@@ -8,7 +8,7 @@ module sph_types
   private
   public :: sph_settings, unpack_settings, NIOPT, NROPT
   public :: KIND_REMOVED, KIND_FLUID, KIND_FIXED, KIND_MOVING
-  public :: BC_DYNAMIC, BC_REPULSIVE
+  public :: BC_DYNAMIC, BC_REPULSIVE, WALL_CONTINUITY, WALL_MDBC
   public :: INT_PC, INT_SYMPLECTIC, INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE
   public :: VISC_ARTIFICIAL, VISC_LAMINAR, VISC_LAMINAR_SPS, VISC_COMBINED
   public :: WM_NONE, WM_PISTON, WM_FLAP, WM_PISTON_FLAP
@@ -20,6 +20,8 @@ module sph_types
   ! kind(:) of a particle; removed particles keep their slot but take no part.
   integer, parameter :: KIND_REMOVED = -1, KIND_FLUID = 0, KIND_FIXED = 1, KIND_MOVING = 2
   integer, parameter :: BC_DYNAMIC = 1, BC_REPULSIVE = 2
+  ! density of dynamic wall particles: their continuity (DBC) or mDBC (mdbc.f90)
+  integer, parameter :: WALL_CONTINUITY = 0, WALL_MDBC = 1
   integer, parameter :: INT_PC = 1, INT_SYMPLECTIC = 2, INT_VERLET = 3, INT_BEEMAN = 4, &
                         INT_SYMPLECTIC_SINGLE = 5
   ! SPHysics' i_visc 1-3 (exclusive), and ours: artificial, laminar (eq. 11) and SPS added
@@ -51,6 +53,7 @@ module sph_types
     logical :: tensile = .true.         ! Monaghan (2000) tensile correction (cubic, Gaussian)
     logical :: xsph_walls = .true.      ! dynamic wall particles in the XSPH sum
     logical :: continuity_walls = .true. ! dynamic wall particles in the fluid's continuity
+    integer :: wall_density = WALL_CONTINUITY
     integer :: dbc_every = 1            ! SPHysics' ndt_DBCPerform
     logical :: dbc_floor = .true.       ! dynamic wall density floored at rho0
     real(dp) :: dt_initial = 0.0_dp     ! first step (0: the limit of the initial state)
@@ -141,6 +144,7 @@ contains
     s%tensile = iopt(IOPT_TENSILE) /= 0
     s%xsph_walls = iopt(IOPT_XSPH_WALLS) /= 0
     s%continuity_walls = iopt(IOPT_CONTINUITY_WALLS) /= 0
+    s%wall_density = iopt(IOPT_WALL_DENSITY)
     s%dbc_every = max(iopt(IOPT_DBC_EVERY), 1)
     s%dbc_floor = iopt(IOPT_DBC_FLOOR) /= 0
     s%dt_initial = ropt(ROPT_DT_INITIAL)

@@ -17,6 +17,7 @@ KERNELS = ("cubic", "wendland", "gaussian", "quadratic", "gaussian_3h")  # code 
 # SPHysics v2.2's schemes, then ours (the symplectic step with one evaluation)
 INTEGRATORS = ("predictor_corrector", "symplectic", "verlet", "beeman", "symplectic_single")
 BOUNDARIES = ("dynamic", "repulsive")
+WALL_DENSITIES = ("continuity", "mdbc")
 WAVEMAKERS = ("none", "piston", "flap", "piston_flap")
 FILLS = ("lattice", "sphysics")
 SEARCHES = ("cells", "all_pairs")
@@ -102,6 +103,11 @@ SPH_SCHEMA: Schema = {
         "eps_xsph": Param(F, 0.5, "XSPH epsilon (eq. 13)", "", lo=0.0, hi=1.0),
         "xsph_walls": Param("bool", True, "dynamic wall particles in the XSPH sum, with their "
                             "own velocity, as SPHysics (.false.: fluid neighbours only, ours)"),
+        "wall_density": Param("str", "continuity", "density of the dynamic wall particles: "
+                              "their continuity equation (DBC, Crespo et al. 2007, as "
+                              "SPHysics) or the fluid's at their ghost nodes (mDBC, English "
+                              "et al. 2022, DualSPHysics' Boundary = 2; geometry.fill = "
+                              "'lattice')", choices=WALL_DENSITIES),
         "continuity_walls": Param("bool", True, "dynamic wall particles in the fluid's "
                                   "continuity sum, as SPHysics (.false.: fluid neighbours "
                                   "only, ours; the walls' own density still follows the "
@@ -290,6 +296,12 @@ def check_case(nml: dict[str, dict[str, Any]]) -> None:
         raise CaseError(
             f"sph geometry.beach_angle = {g['beach_angle']} deg and geometry.beach_slope = "
             f"{g['beach_slope']} disagree: give one of them (the other 0)"
+        )
+    if ph["wall_density"] == "mdbc" and (ph["boundary"] != "dynamic" or g["fill"] != "lattice"):
+        raise CaseError(
+            f"sph physics.wall_density = 'mdbc' needs physics.boundary = 'dynamic' and "
+            f"geometry.fill = 'lattice' (got {ph['boundary']!r}, {g['fill']!r}): its ghost "
+            "nodes mirror the layered wall particles across the solid surface"
         )
     if g["fill"] == "sphysics":
         _check_sphysics_fill(nml)

@@ -32,6 +32,9 @@ class Particles:
     nz: np.ndarray
     rho: np.ndarray | None = None  # initial density and mass when the fill sets them
     mass: np.ndarray | None = None
+    # depth of a dynamic wall particle behind the solid surface along its normal (mDBC's
+    # ghost node lies 2 depth along it), zero for fluid and repulsive walls
+    depth: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -59,14 +62,14 @@ def _bed(dom: dict, geo: dict, dx: float, offsets: list[float]) -> list[tuple]:
         # flat part, then the beach with spacing dx along the slope
         xs = np.arange(x0 + shift, xb - 1e-9, dx)
         for x in xs:
-            out.append((x, geo["bed_z"] - off * dx, 0.0, 1.0))
+            out.append((x, geo["bed_z"] - off * dx, 0.0, 1.0, off * dx))
         if xb < x1 and slope > 0:
             ds = dx * math.cos(beta)
             xs = np.arange(xb + shift * math.cos(beta), x1 + 1e-9, ds)
             nx, nz = -math.sin(beta), math.cos(beta)
             for x in xs:
                 zb = geo["bed_z"] + (x - xb) * slope
-                out.append((x - nx * off * dx, zb - nz * off * dx, nx, nz))
+                out.append((x - nx * off * dx, zb - nz * off * dx, nx, nz, off * dx))
     return out
 
 
@@ -77,7 +80,7 @@ def _wall(x_surface: float, normal: float, z_bottom: float, z_top: float, dx: fl
     for off in offsets:
         x = x_surface - normal * off * dx
         for z in np.arange(z_bottom - below * dx, z_top + 1e-9, dx):
-            out.append((x, z, normal, 0.0))
+            out.append((x, z, normal, 0.0, off * dx))
     return out
 
 
@@ -119,9 +122,10 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
         if not dynamic:  # two-sided paddle: fluid may sit behind it
             moving += _wall(wm["x"], -1.0, zb, wm["z_top"], dx, [0.0], 0)
         if wm["kind"] == "piston_flap":  # start at full forward extension
-            moving = [(x + paddle_extension(z, nml), z, nx, nz) for x, z, nx, nz in moving]
+            moving = [(x + paddle_extension(z, nml), z, nx, nz, dp)
+                      for x, z, nx, nz, dp in moving]
 
-    bnd = np.array(fixed + moving, dtype=float).reshape(-1, 4)
+    bnd = np.array(fixed + moving, dtype=float).reshape(-1, 5)
     bkind = np.array([FIXED] * len(fixed) + [MOVING] * len(moving), dtype=np.int32)
 
     # fluid lattice: cell centres of each box, clear of the bed and of boundary particles
@@ -161,7 +165,8 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
     kind = np.concatenate([np.zeros(nf, np.int32), bkind])
     nxv = np.concatenate([np.zeros(nf), bnd[:, 2]])
     nzv = np.concatenate([np.zeros(nf), bnd[:, 3]])
-    return Particles(x=x, z=z, kind=kind.astype(np.int32), nx=nxv, nz=nzv)
+    depth = np.concatenate([np.zeros(nf), bnd[:, 4]])
+    return Particles(x=x, z=z, kind=kind.astype(np.int32), nx=nxv, nz=nzv, depth=depth)
 
 
 def _clear_of(px: np.ndarray, pz: np.ndarray, bx: np.ndarray, bz: np.ndarray,

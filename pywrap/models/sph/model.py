@@ -56,6 +56,7 @@ from .config import (
     SEARCHES,
     SPH_SCHEMA,
     VISCOSITIES,
+    WALL_DENSITIES,
     WAVEMAKERS,
     check_case,
     default_viscosity,
@@ -208,6 +209,7 @@ def _pack_options(nml: dict[str, dict[str, Any]]) -> tuple[np.ndarray, np.ndarra
         "tensile": int(ph["tensile_correction"]),
         "xsph_walls": int(ph["xsph_walls"]),
         "continuity_walls": int(ph["continuity_walls"]),
+        "wall_density": WALL_DENSITIES.index(ph["wall_density"]),
         "dbc_every": nu["dbc_every"],
         "dbc_floor": int(ph["dbc_floor"]),
         "dd_kind": DENSITY_DIFFUSIONS.index(ph["density_diffusion"]),
@@ -281,6 +283,8 @@ class State:
     zr: np.ndarray
     nxr: np.ndarray
     nzr: np.ndarray
+    # depth of each dynamic wall particle behind the solid surface (mDBC; zero otherwise)
+    depth: np.ndarray = field(default_factory=lambda: np.zeros(0))
     t: np.ndarray = field(default_factory=lambda: np.array(0.0))
     dt_last: np.ndarray = field(default_factory=lambda: np.array(0.0))
     dt_next: np.ndarray = field(default_factory=lambda: np.array(0.0))
@@ -313,6 +317,7 @@ def initial_state(nml: dict[str, dict[str, Any]], particles: Particles | None = 
         kind=f64(p.kind, dtype=np.int32), nx=f64(p.nx, dtype=np.float64),
         nz=f64(p.nz, dtype=np.float64), xr=p.x.copy(), zr=p.z.copy(), nxr=p.nx.copy(),
         nzr=p.nz.copy(),
+        depth=f64(np.zeros(p.n) if p.depth is None else p.depth, dtype=np.float64),
     )
 
 
@@ -322,7 +327,8 @@ def advance(state: State, nml: dict[str, dict[str, Any]], t_stop: float,
     iopt, ropt = _pack_options(nml) if options is None else options
     ierr, errmsg = _api().advance(
         state.x, state.z, state.u, state.w, state.rho, state.mass, state.kind, state.nx,
-        state.nz, state.xr, state.zr, state.nxr, state.nzr, iopt, ropt, state.t, float(t_stop),
+        state.nz, state.depth, state.xr, state.zr, state.nxr, state.nzr, iopt, ropt, state.t,
+        float(t_stop),
         state.dt_last, state.dt_next, state.step, int(nml["numerics"]["max_steps"]),
         state.nremoved, state.work_bnd, state.absorb)
     check_fortran(ierr, errmsg, "SPH")
@@ -645,6 +651,8 @@ class Run:
         if t_end is not None:
             nml["output"]["t_end"] = float(t_end)
         state = State(**ckpt.group("state"))  # dtype and C order as saved
+        if state.depth.size != state.n:  # a checkpoint from before mDBC: no wall depths
+            state.depth = np.zeros(state.n)
         rec = _Recorder(nml, state)
         rec.rows = checkpoint.unpack_lists(ckpt.group("record"))
         return cls(nml, state, rec)

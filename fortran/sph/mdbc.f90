@@ -1,0 +1,110 @@
+! Modified dynamic boundary conditions, mDBC (English et al. 2022, Comput. Part. Mech. 9,
+! 1-15; DualSPHysics' Boundary = 2 with SlipMode = 1, "DBC vel = 0"). The density of each
+! dynamic wall particle b is no longer integrated from its continuity equation: it comes
+! from the fluid around its ghost node, its mirror image across the solid surface,
+! x_g = x_b + 2 d_b n_b (d_b: depth of the particle behind the surface, n_b: unit normal
+! into the fluid). At the ghost node the density and its gradient are the first-order
+! consistent interpolation of the fluid particles j (Liu & Liu 2006; English et al. 2022
+! eqs. 13-15):
+!   A [rho_g, -d rho/dx, -d rho/dz]^T = sum_j m_j [W_gj, dW_gj/dx_g, dW_gj/dz_g]^T,
+!   A = sum_j V_j [W_gj, dW_gj/dx_g, dW_gj/dz_g]^T [1, x_g - x_j, z_g - z_j], V_j = m_j/rho_j,
+! and the wall particle takes rho_b = rho_g + grad rho . (x_b - x_g) (eq. 16). Where
+! |det A| < 1e-3 (A is dimensionless in 2D) the zeroth-order Shepard value
+! sum_j m_j W_gj / sum_j V_j W_gj is used, and rho0 where no fluid particle is within the
+! support of the ghost node. The wall particles keep their prescribed velocity (zero, or the
+! paddle's): the no-slip of DBC.
+module sph_mdbc
+  use pywrap_kinds, only: dp
+  use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED
+  use sph_kernels, only: kernel_table, table_lookup, kernel_support
+  use sph_neighbours, only: cell_list, build_cell_list, row_range, cell_of
+  implicit none
+  private
+  public :: mdbc_densities, DET_LIMIT
+
+  ! English et al. (2022): below it the first-order system is taken as singular
+  real(dp), parameter :: DET_LIMIT = 1.0e-3_dp
+
+contains
+
+  ! Density of every dynamic wall particle from its ghost node (eqs. 13-16 above); fluid
+  ! particles are left unchanged.
+  subroutine mdbc_densities(n, x, z, rho, mass, kind, nxb, nzb, dwall, s, tab)
+    integer, intent(in) :: n, kind(n)
+    real(dp), intent(in) :: x(n), z(n), mass(n), nxb(n), nzb(n), dwall(n)
+    real(dp), intent(inout) :: rho(n)
+    type(sph_settings), intent(in) :: s
+    type(kernel_table), intent(in) :: tab
+    type(cell_list) :: cl
+    real(dp), allocatable :: rnew(:)
+    integer :: b, j, sb, d, s1, s2, c
+    real(dp) :: xg, zg, rx, rz, r2, wk, fk, v, a(3, 3), rhs(3), sol(3), det
+    call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, &
+                         kernel_support(s%kernel) * s%h, .false., cl)
+    allocate(rnew(n))
+    rnew = rho
+    !$omp parallel do schedule(dynamic, 64) default(shared) &
+    !$omp private(b, j, sb, d, s1, s2, c, xg, zg, rx, rz, r2, wk, fk, v, a, rhs, sol, det)
+    do b = 1, n
+      if (kind(b) == KIND_FLUID .or. kind(b) == KIND_REMOVED) cycle
+      xg = x(b) + 2.0_dp * dwall(b) * nxb(b)
+      zg = z(b) + 2.0_dp * dwall(b) * nzb(b)
+      a = 0.0_dp
+      rhs = 0.0_dp
+      c = cell_of(cl, xg, zg)
+      do d = -1, 1
+        call row_range(cl, c, d, s1, s2)
+        do sb = s1, s2
+          j = cl%order(sb)
+          if (kind(j) /= KIND_FLUID) cycle
+          rx = xg - x(j)
+          rz = zg - z(j)
+          r2 = rx * rx + rz * rz
+          if (r2 >= tab%r2max) cycle
+          call table_lookup(tab, r2, wk, fk)
+          ! m_j [W, dW/dx_g, dW/dz_g] and V_j times the same against [1, x_g - x_j, z_g - z_j]
+          rhs = rhs + mass(j) * [wk, fk * rx, fk * rz]
+          v = mass(j) / rho(j)
+          a(:, 1) = a(:, 1) + v * [wk, fk * rx, fk * rz]
+          a(:, 2) = a(:, 2) + v * rx * [wk, fk * rx, fk * rz]
+          a(:, 3) = a(:, 3) + v * rz * [wk, fk * rx, fk * rz]
+        end do
+      end do
+      if (a(1, 1) <= 0.0_dp) then
+        rnew(b) = s%rho0   ! no fluid within the support of the ghost node
+        cycle
+      end if
+      det = det3(a)
+      if (abs(det) >= DET_LIMIT) then
+        sol = solve3(a, rhs, det)
+        ! sol = [rho_g, -d rho/dx, -d rho/dz]; x_b - x_g = -2 d_b n_b
+        rnew(b) = sol(1) + 2.0_dp * dwall(b) * (sol(2) * nxb(b) + sol(3) * nzb(b))
+      else
+        rnew(b) = rhs(1) / a(1, 1)
+      end if
+    end do
+    !$omp end parallel do
+    rho = rnew
+  end subroutine mdbc_densities
+
+  pure function det3(a) result(d)
+    real(dp), intent(in) :: a(3, 3)
+    real(dp) :: d
+    d = a(1, 1) * (a(2, 2) * a(3, 3) - a(2, 3) * a(3, 2)) &
+      - a(1, 2) * (a(2, 1) * a(3, 3) - a(2, 3) * a(3, 1)) &
+      + a(1, 3) * (a(2, 1) * a(3, 2) - a(2, 2) * a(3, 1))
+  end function det3
+
+  ! Solution of a x = r by Cramer's rule (det: det3(a), nonzero).
+  pure function solve3(a, r, det) result(x)
+    real(dp), intent(in) :: a(3, 3), r(3), det
+    real(dp) :: x(3), m(3, 3)
+    integer :: k
+    do k = 1, 3
+      m = a
+      m(:, k) = r
+      x(k) = det3(m) / det
+    end do
+  end function solve3
+
+end module sph_mdbc

@@ -1,0 +1,88 @@
+"""Modified dynamic boundary conditions, mDBC (physics.wall_density = 'mdbc';
+fortran/sph/mdbc.f90; English et al. 2022, DualSPHysics' Boundary = 2).
+
+1. The first-order ghost-node interpolation reproduces a linear density field exactly: for
+   any kernel weights, A [rho_g, -grad rho] = sum m [W, grad W] holds for rho linear, so each
+   wall particle takes the field's value at its own position (to round-off, 1e-9 relative).
+2. A wall particle whose ghost node has no fluid within the kernel support takes rho0.
+3. The still tank at rest (cases/still_tank, dx = 0.02 m, 2 s): every layer of the bed
+   under the tank's middle carries the hydrostatic pressure rho0 g (d - z) of its own
+   depth within 2 % (the Tait density's compressibility accounts for up to 1 %). Measured
+   (this commit): +0.55, +0.68, +0.90 % from the top layer down; with DBC the second layer
+   +2.5 % (its continuity drifts), the third untouched. The tank stays at rest (max speed
+   below 1 % of sqrt(g d), test_sph_still_tank's bound; measured 2.4 mm/s, DBC 5.4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pywrap import sph
+from pywrap.errors import CaseError
+
+D, G, RHO0 = 0.3, 9.81, 1000.0
+
+
+def _mdbc(nml: dict, st) -> np.ndarray:
+    iopt, ropt = sph._pack_options(nml)
+    rho = st.rho.copy()
+    sph._api().mdbc_density(st.x, st.z, rho, st.mass, st.kind, st.nx, st.nz, st.depth, iopt,
+                            ropt)
+    return rho
+
+
+def test_linear_density_is_reproduced() -> None:
+    nml = sph.load_namelist("still_tank", {"physics.wall_density": "mdbc"})
+    st = sph.initial_state(nml)
+
+    def field(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+        return RHO0 + 30.0 * (D - z) + 5.0 * (x - 0.3)
+
+    f = st.kind == 0
+    st.rho[f] = field(st.x[f], st.z[f])
+    rho = _mdbc(nml, st)
+    assert np.array_equal(rho[f], st.rho[f])  # the fluid is left alone
+    h = nml["domain"]["h"]
+    # bed particles whose ghost node lies in the fluid, away from the side walls
+    gx = st.x + 2.0 * st.depth * st.nx
+    gz = st.z + 2.0 * st.depth * st.nz
+    bed = (~f) & (st.nz > 0.5) & (gx > 0.1) & (gx < 0.5) & (gz > 0.0) & (gz < D - 2 * h)
+    assert bed.sum() > 20
+    assert rho[bed] == pytest.approx(field(st.x[bed], st.z[bed]), rel=1e-9)
+    # the deeper layers extrapolate further: the field differs between them
+    assert np.ptp(rho[bed]) > 30.0 * 0.02
+
+
+def test_dry_wall_particles_take_rho0() -> None:
+    nml = sph.load_namelist("still_tank", {"physics.wall_density": "mdbc"})
+    st = sph.initial_state(nml)
+    st.rho[st.kind != 0] = 1234.0
+    rho = _mdbc(nml, st)
+    h = nml["domain"]["h"]
+    gz = st.z + 2.0 * st.depth * st.nz
+    dry = (st.kind != 0) & (gz > D + 2.5 * h)  # side-wall particles far above the water
+    assert dry.sum() > 10
+    assert np.all(rho[dry] == RHO0)
+
+
+def test_mdbc_needs_layered_dynamic_walls() -> None:
+    with pytest.raises(CaseError, match="wall_density"):
+        sph.load_namelist("still_tank", {"physics.wall_density": "mdbc",
+                                         "physics.boundary": "repulsive"})
+
+
+@pytest.mark.slow  # a 2 s still-tank run
+def test_still_tank_walls_hydrostatic() -> None:
+    ds = sph.run("still_tank", overrides={"physics.wall_density": "mdbc"}, t_end=2.0,
+                 progress=False).isel(time=-1)
+    f = (ds.kind == 0).values
+    x, z, p = ds.x.values, ds.z.values, ds.p.values
+    under = (~f) & (x > 0.15) & (x < 0.45) & (z < 0.0)   # the bed's layers mid-tank
+    layers = np.unique(np.round(z[under], 6))
+    assert layers.size == 3
+    for zl in layers:
+        sel = under & np.isclose(z, zl, atol=1e-6)
+        assert np.mean(p[sel]) == pytest.approx(RHO0 * G * (D - zl), rel=0.02)
+    assert np.hypot(ds.u.values[f], ds.w.values[f]).max() < 0.01 * np.sqrt(G * D)
+    assert int(ds.removed) == 0
