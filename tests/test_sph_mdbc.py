@@ -4,7 +4,9 @@ fortran/sph/mdbc.f90; English et al. 2022, DualSPHysics' Boundary = 2).
 1. The first-order ghost-node interpolation reproduces a linear density field exactly: for
    any kernel weights, A [rho_g, -grad rho] = sum m [W, grad W] holds for rho linear, so each
    wall particle takes the field's value at its own position (to round-off, 1e-9 relative).
-2. A wall particle whose ghost node has no fluid within the kernel support takes rho0.
+2. The wall velocities of the slip modes (DualSPHysics' SlipMode 1-3) for a uniform flow,
+   which the Shepard interpolation at the ghost node reproduces exactly.
+   A wall particle whose ghost node has no fluid within the kernel support takes rho0.
 3. The still tank at rest (cases/still_tank, dx = 0.02 m, 2 s): every layer of the bed
    under the tank's middle carries the hydrostatic pressure rho0 g (d - z) of its own
    depth within 2 % (the Tait density's compressibility accounts for up to 1 %). Measured
@@ -20,6 +22,7 @@ import pytest
 
 from pywrap import sph
 from pywrap.errors import CaseError
+from pywrap.models.sph.geometry import MOVING
 
 D, G, RHO0 = 0.3, 9.81, 1000.0
 
@@ -27,8 +30,8 @@ D, G, RHO0 = 0.3, 9.81, 1000.0
 def _mdbc(nml: dict, st) -> np.ndarray:
     iopt, ropt = sph._pack_options(nml)
     rho = st.rho.copy()
-    sph._api().mdbc_density(st.x, st.z, rho, st.mass, st.kind, st.nx, st.nz, st.depth, iopt,
-                            ropt)
+    sph._api().mdbc_density(st.x, st.z, st.u, st.w, rho, st.mass, st.kind, st.nx, st.nz,
+                            st.depth, iopt, ropt)
     return rho
 
 
@@ -52,6 +55,40 @@ def test_linear_density_is_reproduced() -> None:
     assert rho[bed] == pytest.approx(field(st.x[bed], st.z[bed]), rel=1e-9)
     # the deeper layers extrapolate further: the field differs between them
     assert np.ptp(rho[bed]) > 30.0 * 0.02
+
+
+@pytest.mark.parametrize("slip", ["vel0", "no_slip", "free_slip"])
+def test_wall_velocity_of_the_slip_modes(slip: str) -> None:
+    """Fluid moving uniformly at (U, W) = (0.2, -0.05) m/s over the still tank's bed, its left
+    wall made a paddle moving at 0.3 m/s: the velocity the wall particles show the fluid is
+    the prescribed one (vel0), 2 v_m - v_g (no_slip; v_g = (U, W) exactly, the Shepard
+    interpolation of a uniform field) or, for free_slip, (U, -W) on the fixed bed and
+    (2 v_m . n - U) n on the paddle (n = (1, 0)): DualSPHysics' SlipMode 1-3."""
+    nml = sph.load_namelist("still_tank", {"physics.wall_density": "mdbc",
+                                           "physics.mdbc_slip": slip})
+    st = sph.initial_state(nml)
+    f = st.kind == 0
+    st.u[f], st.w[f] = 0.2, -0.05
+    h = nml["domain"]["h"]
+    gx = st.x + 2.0 * st.depth * st.nx
+    gz = st.z + 2.0 * st.depth * st.nz
+    # ghost nodes with fluid around them: the bed's away from the side walls, the left
+    # wall's below the surface
+    bed = (~f) & (st.nz > 0.5) & (gx > 0.1) & (gx < 0.5) & (gz > 0.0)
+    paddle = (~f) & (st.nx > 0.5) & (gz > 2 * h) & (gz < D - 2 * h)
+    st.kind[paddle] = MOVING
+    st.u[paddle] = 0.3
+    iopt, ropt = sph._pack_options(nml)
+    ub, wb = sph._api().mdbc_density(st.x, st.z, st.u, st.w, st.rho.copy(), st.mass, st.kind,
+                                     st.nx, st.nz, st.depth, iopt, ropt)
+    assert bed.sum() > 20 and paddle.sum() > 5
+    expected = {"vel0": ((0.0, 0.0), (0.3, 0.0)),
+                "no_slip": ((-0.2, 0.05), (0.4, 0.05)),
+                "free_slip": ((0.2, 0.05), (0.4, 0.0))}[slip]
+    for sel, (ue, we) in zip((bed, paddle), expected, strict=True):
+        assert ub[sel] == pytest.approx(np.full(sel.sum(), ue), abs=1e-12)
+        assert wb[sel] == pytest.approx(np.full(sel.sum(), we), abs=1e-12)
+    assert np.array_equal(ub[f], st.u[f])
 
 
 def test_dry_wall_particles_take_rho0() -> None:

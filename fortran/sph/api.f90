@@ -9,7 +9,8 @@
 !         wall particles (0/1), 13 dbc_every, 14 dynamic wall density floor (0/1),
 !         15 density diffusion (0 none, 1 Molteni, 2 Fourtakas, 3 Fourtakas full),
 !         16 active wave absorption (0/1), 17 dynamic wall particles in the fluid's
-!         continuity (0/1), 18 dynamic wall density (0 continuity, 1 mDBC)
+!         continuity (0/1), 18 dynamic wall density (0 continuity, 1 mDBC), 19 mDBC wall
+!         velocity (1 prescribed, 2 no-slip, 3 free-slip)
 !   ropt: 1 h, 2 dx, 3 rho0, 4 c0, 5 gamma, 6 g, 7 alpha_visc, 8 beta_visc, 9 nu, 10 nu_wall,
 !         11 cs_sps, 12 ci_sps, 13 eps_xsph, 14 cfl, 15 dt_fixed, 16 xmin, 17 xmax, 18 zmin,
 !         19 zmax, 20 h_swl, 21 z_swl, 22 rho_band, 23 wm_stroke, 24 wm_omega, 25 wm_phase,
@@ -45,7 +46,7 @@ contains
     real(dp), intent(inout) :: x(n), z(n), u(n), w(n), rho(n), nxb(n), nzb(n)
     real(dp), intent(in) :: mass(n), dwall(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
     integer, intent(inout) :: kind(n)
-    integer, intent(in) :: iopt(18)
+    integer, intent(in) :: iopt(19)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(inout) :: t, dt_last, dt_next, work_bnd, absorb(5)
     integer, intent(inout) :: step, nremoved
@@ -66,7 +67,7 @@ contains
                             az, drho, dt_cv, fmax, xu, xw, fa_sph, cs_max, mu_max)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), u(n), w(n), rho(n), mass(n), nxb(n), nzb(n), dwall(n)
-    integer, intent(in) :: iopt(18)
+    integer, intent(in) :: iopt(19)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(out) :: ax(n), az(n), drho(n), dt_cv, fmax, xu(n), xw(n), fa_sph, &
                              cs_max, mu_max
@@ -135,7 +136,7 @@ contains
                           floor_z, x_lo, x_hi, eta, divr)
     integer, intent(in) :: n, kind(n), min_nb, ng, method
     real(dp), intent(in) :: x(n), z(n), rho(n), mass(n), xg(ng), dxg, floor_z(ng), x_lo, x_hi
-    integer, intent(in) :: iopt(18)
+    integer, intent(in) :: iopt(19)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(out) :: eta(ng), divr(n)
     type(sph_settings) :: s
@@ -166,7 +167,7 @@ contains
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), mass(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(18)
+    integer, intent(in) :: iopt(19)
     real(dp), intent(in) :: ropt(36)
     type(sph_settings) :: s
     type(kernel_table) :: tab
@@ -176,18 +177,20 @@ contains
   end subroutine shepard
 
   ! Densities of the dynamic wall particles from their ghost nodes (mDBC, mdbc.f90) of the
-  ! given state, whatever iopt's wall_density; the fluid's unchanged.
-  subroutine mdbc_density(n, x, z, rho, mass, kind, nxb, nzb, dwall, iopt, ropt)
+  ! given state, whatever iopt's wall_density, and the velocities (ub, wb) they show the
+  ! fluid (iopt's mdbc_slip); the fluid's densities unchanged.
+  subroutine mdbc_density(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, iopt, ropt, ub, wb)
     integer, intent(in) :: n, kind(n)
-    real(dp), intent(in) :: x(n), z(n), mass(n), nxb(n), nzb(n), dwall(n)
+    real(dp), intent(in) :: x(n), z(n), u(n), w(n), mass(n), nxb(n), nzb(n), dwall(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(18)
+    integer, intent(in) :: iopt(19)
     real(dp), intent(in) :: ropt(36)
+    real(dp), intent(out) :: ub(n), wb(n)
     type(sph_settings) :: s
     type(kernel_table) :: tab
     call unpack_settings(iopt, ropt, s)
     call build_kernel_table(s%kernel, s%h, tab)
-    call mdbc_densities(n, x, z, rho, mass, kind, nxb, nzb, dwall, s, tab)
+    call mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, ub, wb)
   end subroutine mdbc_density
 
   ! Number of OpenMP threads the force loop will use (1 without OpenMP).

@@ -44,6 +44,8 @@ module sph_forces
     ! its wall line, within half a wall spacing of its normal) and in front of none (a
     ! two-sided wall such as the paddle has particles facing both ways)
     integer, allocatable :: crossed(:)
+    ! with mDBC: the velocity each particle shows in the pair sums (mdbc.f90's slip modes)
+    real(dp), allocatable :: ub(:), wb(:)
     real(dp) :: dt_cv = huge(1.0_dp)     ! min h / (c_a + max_b |mu_ab|)
     real(dp) :: fmax = 0.0_dp            ! max |dv/dt| of the fluid
     ! SPHysics' (variable_time_step_2D) limits: max_a c_a over the fluid, max over the pairs
@@ -115,7 +117,8 @@ contains
     repulsive = s%boundary == BC_REPULSIVE
     dynamic = s%boundary == BC_DYNAMIC
     mdbc = dynamic .and. s%wall_density == WALL_MDBC
-    if (mdbc) call mdbc_densities(n, x, z, rho, mass, kind, nxb, nzb, dwall, s, tab)
+    if (mdbc) call mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, &
+                                  rt%ub, rt%wb)
     sps = s%sps
     viscous = s%nu > 0.0_dp .or. s%nu_wall > 0.0_dp
     h = s%h
@@ -146,6 +149,9 @@ contains
     do sa = 1, na
       i = rt%cl%order(sa)
       rt%xs(sa) = x(i); rt%zs(sa) = z(i); rt%us(sa) = u(i); rt%ws(sa) = w(i)
+      if (mdbc) then
+        rt%us(sa) = rt%ub(i); rt%ws(sa) = rt%wb(i)
+      end if
       rt%rs(sa) = rho(i); rt%ms(sa) = mass(i); rt%nxs(sa) = nxb(i); rt%nzs(sa) = nzb(i)
       rt%ir(sa) = 1.0_dp / rho(i)
       rt%fl(sa) = merge(1.0_dp, 0.0_dp, kind(i) == KIND_FLUID)
@@ -249,10 +255,12 @@ contains
     if (allocated(rt%ax)) then
       if (size(rt%ax) == n .and. size(rt%acc, 3) == nt) return
       deallocate(rt%vstart, rt%vsplit, rt%vlist, rt%kb, rt%lo, rt%hi, rt%reach, rt%xb, rt%zb)
+      deallocate(rt%ub, rt%wb)
       deallocate(rt%crossed, rt%ax, rt%az, rt%drho, rt%xu, rt%xw, rt%txx, rt%txz, rt%tzz, &
                  rt%xs, rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%pr2, rt%cs, rt%fl, rt%wm, &
                  rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%ir, rt%kp, rt%tc, rt%acc)
     end if
+    allocate(rt%ub(n), rt%wb(n))
     allocate(rt%crossed(n), rt%ax(n), rt%az(n), rt%drho(n), rt%xu(n), rt%xw(n), rt%txx(n), &
              rt%txz(n), rt%tzz(n), rt%xs(n), rt%zs(n), rt%us(n), rt%ws(n), rt%rs(n), rt%ms(n), &
              rt%pr2(n), rt%cs(n), rt%fl(n), rt%wm(n), rt%nxs(n), rt%nzs(n), rt%sxx(n), &

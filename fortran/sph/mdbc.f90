@@ -11,11 +11,18 @@
 ! and the wall particle takes rho_b = rho_g + grad rho . (x_b - x_g) (eq. 16). Where
 ! |det A| < 1e-3 (A is dimensionless in 2D) the zeroth-order Shepard value
 ! sum_j m_j W_gj / sum_j V_j W_gj is used, and rho0 where no fluid particle is within the
-! support of the ghost node. The wall particles keep their prescribed velocity (zero, or the
-! paddle's): the no-slip of DBC.
+! support of the ghost node.
+! The velocity a wall particle shows the fluid in the pair sums (DualSPHysics' SlipMode):
+! its prescribed one, zero or the paddle's (1, "DBC vel = 0"); 2 v_m - v_g, v_m the
+! prescribed and v_g the Shepard-interpolated fluid velocity at the ghost node (2, no-slip:
+! the velocity vanishes on the surface between them); or, on fixed walls, v_g with its normal
+! part reversed, v_g - 2 (v_g . n) n, and on moving ones (2 v_m . n - v_g . n) n (3, free
+! slip: no penetration, no tangential friction on fixed walls). The particle's own velocity,
+! which moves it, stays the prescribed one.
 module sph_mdbc
   use pywrap_kinds, only: dp
-  use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED
+  use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, KIND_MOVING, SLIP_NO_SLIP, &
+                       SLIP_FREE_SLIP
   use sph_kernels, only: kernel_table, table_lookup, kernel_support
   use sph_neighbours, only: cell_list, build_cell_list, row_range, cell_of
   implicit none
@@ -27,26 +34,33 @@ module sph_mdbc
 
 contains
 
-  ! Density of every dynamic wall particle from its ghost node (eqs. 13-16 above); fluid
-  ! particles are left unchanged.
-  subroutine mdbc_densities(n, x, z, rho, mass, kind, nxb, nzb, dwall, s, tab)
+  ! Density of every dynamic wall particle from its ghost node (eqs. 13-16 above), and the
+  ! velocity (ub, wb) it shows the fluid (the slip modes above; ub, wb = u, w for fluid
+  ! particles); fluid densities are left unchanged.
+  subroutine mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, ub, wb)
     integer, intent(in) :: n, kind(n)
-    real(dp), intent(in) :: x(n), z(n), mass(n), nxb(n), nzb(n), dwall(n)
+    real(dp), intent(in) :: x(n), z(n), u(n), w(n), mass(n), nxb(n), nzb(n), dwall(n)
     real(dp), intent(inout) :: rho(n)
+    real(dp), intent(out) :: ub(n), wb(n)
     type(sph_settings), intent(in) :: s
     type(kernel_table), intent(in) :: tab
     type(cell_list) :: cl
     real(dp), allocatable :: rnew(:)
     integer :: b, j, sb, d, s1, s2, c
-    real(dp) :: xg, zg, rx, rz, r2, wk, fk, v, a(3, 3), rhs(3), sol(3), det
+    real(dp) :: xg, zg, rx, rz, r2, wk, fk, v, a(3, 3), rhs(3), sol(3), det, ug, wg, vn, vm
     call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, &
                          kernel_support(s%kernel) * s%h, .false., cl)
     allocate(rnew(n))
     rnew = rho
+    ub = u
+    wb = w
     !$omp parallel do schedule(dynamic, 64) default(shared) &
-    !$omp private(b, j, sb, d, s1, s2, c, xg, zg, rx, rz, r2, wk, fk, v, a, rhs, sol, det)
+    !$omp private(b, j, sb, d, s1, s2, c, xg, zg, rx, rz, r2, wk, fk, v, a, rhs, sol, det, ug, &
+    !$omp wg, vn, vm)
     do b = 1, n
       if (kind(b) == KIND_FLUID .or. kind(b) == KIND_REMOVED) cycle
+      ug = 0.0_dp
+      wg = 0.0_dp
       xg = x(b) + 2.0_dp * dwall(b) * nxb(b)
       zg = z(b) + 2.0_dp * dwall(b) * nzb(b)
       a = 0.0_dp
@@ -68,6 +82,8 @@ contains
           a(:, 1) = a(:, 1) + v * [wk, fk * rx, fk * rz]
           a(:, 2) = a(:, 2) + v * rx * [wk, fk * rx, fk * rz]
           a(:, 3) = a(:, 3) + v * rz * [wk, fk * rx, fk * rz]
+          ug = ug + v * wk * u(j)
+          wg = wg + v * wk * w(j)
         end do
       end do
       if (a(1, 1) <= 0.0_dp) then
@@ -81,6 +97,22 @@ contains
         rnew(b) = sol(1) + 2.0_dp * dwall(b) * (sol(2) * nxb(b) + sol(3) * nzb(b))
       else
         rnew(b) = rhs(1) / a(1, 1)
+      end if
+      ug = ug / a(1, 1)
+      wg = wg / a(1, 1)
+      if (s%mdbc_slip == SLIP_NO_SLIP) then
+        ub(b) = 2.0_dp * u(b) - ug
+        wb(b) = 2.0_dp * w(b) - wg
+      else if (s%mdbc_slip == SLIP_FREE_SLIP) then
+        vn = ug * nxb(b) + wg * nzb(b)
+        if (kind(b) == KIND_MOVING) then
+          vm = u(b) * nxb(b) + w(b) * nzb(b)
+          ub(b) = (2.0_dp * vm - vn) * nxb(b)
+          wb(b) = (2.0_dp * vm - vn) * nzb(b)
+        else
+          ub(b) = ug - 2.0_dp * vn * nxb(b)
+          wb(b) = wg - 2.0_dp * vn * nzb(b)
+        end if
       end if
     end do
     !$omp end parallel do

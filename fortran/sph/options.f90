@@ -4,7 +4,7 @@
 module sph_options
   implicit none
   private
-  integer, parameter, public :: NIOPT = 18, NROPT = 36
+  integer, parameter, public :: NIOPT = 19, NROPT = 36
   integer, parameter, public :: IOPT_KERNEL = 1
   integer, parameter, public :: IOPT_BOUNDARY = 2
   integer, parameter, public :: IOPT_INTEGRATOR = 3
@@ -23,6 +23,7 @@ module sph_options
   integer, parameter, public :: IOPT_WM_ABSORB = 16
   integer, parameter, public :: IOPT_CONTINUITY_WALLS = 17
   integer, parameter, public :: IOPT_WALL_DENSITY = 18
+  integer, parameter, public :: IOPT_MDBC_SLIP = 19
   integer, parameter, public :: ROPT_H = 1
   integer, parameter, public :: ROPT_DX = 2
   integer, parameter, public :: ROPT_RHO0 = 3

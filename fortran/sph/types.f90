@@ -8,7 +8,8 @@ module sph_types
   private
   public :: sph_settings, unpack_settings, NIOPT, NROPT
   public :: KIND_REMOVED, KIND_FLUID, KIND_FIXED, KIND_MOVING
-  public :: BC_DYNAMIC, BC_REPULSIVE, WALL_CONTINUITY, WALL_MDBC
+  public :: BC_DYNAMIC, BC_REPULSIVE, WALL_CONTINUITY, WALL_MDBC, SLIP_VEL0, SLIP_NO_SLIP, &
+            SLIP_FREE_SLIP
   public :: INT_PC, INT_SYMPLECTIC, INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE
   public :: VISC_ARTIFICIAL, VISC_LAMINAR, VISC_LAMINAR_SPS, VISC_COMBINED
   public :: WM_NONE, WM_PISTON, WM_FLAP, WM_PISTON_FLAP
@@ -22,6 +23,8 @@ module sph_types
   integer, parameter :: BC_DYNAMIC = 1, BC_REPULSIVE = 2
   ! density of dynamic wall particles: their continuity (DBC) or mDBC (mdbc.f90)
   integer, parameter :: WALL_CONTINUITY = 0, WALL_MDBC = 1
+  ! velocity of the wall particles with mDBC (DualSPHysics' SlipMode)
+  integer, parameter :: SLIP_VEL0 = 1, SLIP_NO_SLIP = 2, SLIP_FREE_SLIP = 3
   integer, parameter :: INT_PC = 1, INT_SYMPLECTIC = 2, INT_VERLET = 3, INT_BEEMAN = 4, &
                         INT_SYMPLECTIC_SINGLE = 5
   ! SPHysics' i_visc 1-3 (exclusive), and ours: artificial, laminar (eq. 11) and SPS added
@@ -54,6 +57,7 @@ module sph_types
     logical :: xsph_walls = .true.      ! dynamic wall particles in the XSPH sum
     logical :: continuity_walls = .true. ! dynamic wall particles in the fluid's continuity
     integer :: wall_density = WALL_CONTINUITY
+    integer :: mdbc_slip = SLIP_VEL0
     integer :: dbc_every = 1            ! SPHysics' ndt_DBCPerform
     logical :: dbc_floor = .true.       ! dynamic wall density floored at rho0
     real(dp) :: dt_initial = 0.0_dp     ! first step (0: the limit of the initial state)
@@ -145,6 +149,7 @@ contains
     s%xsph_walls = iopt(IOPT_XSPH_WALLS) /= 0
     s%continuity_walls = iopt(IOPT_CONTINUITY_WALLS) /= 0
     s%wall_density = iopt(IOPT_WALL_DENSITY)
+    s%mdbc_slip = iopt(IOPT_MDBC_SLIP)
     s%dbc_every = max(iopt(IOPT_DBC_EVERY), 1)
     s%dbc_floor = iopt(IOPT_DBC_FLOOR) /= 0
     s%dt_initial = ropt(ROPT_DT_INITIAL)

@@ -18,6 +18,7 @@ KERNELS = ("cubic", "wendland", "gaussian", "quadratic", "gaussian_3h")  # code 
 INTEGRATORS = ("predictor_corrector", "symplectic", "verlet", "beeman", "symplectic_single")
 BOUNDARIES = ("dynamic", "repulsive")
 WALL_DENSITIES = ("continuity", "mdbc")
+MDBC_SLIPS = ("vel0", "no_slip", "free_slip")
 WAVEMAKERS = ("none", "piston", "flap", "piston_flap")
 FILLS = ("lattice", "sphysics")
 SEARCHES = ("cells", "all_pairs")
@@ -108,6 +109,10 @@ SPH_SCHEMA: Schema = {
                               "SPHysics) or the fluid's at their ghost nodes (mDBC, English "
                               "et al. 2022, DualSPHysics' Boundary = 2; geometry.fill = "
                               "'lattice')", choices=WALL_DENSITIES),
+        "mdbc_slip": Param("str", "vel0", "velocity of the wall particles with mDBC "
+                           "(DualSPHysics' SlipMode 1-3): the prescribed one (vel0), 2 v_wall - "
+                           "v_ghost (no_slip) or the ghost's with its normal part reversed "
+                           "(free_slip)", choices=MDBC_SLIPS),
         "continuity_walls": Param("bool", True, "dynamic wall particles in the fluid's "
                                   "continuity sum, as SPHysics (.false.: fluid neighbours "
                                   "only, ours; the walls' own density still follows the "

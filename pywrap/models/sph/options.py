@@ -19,7 +19,7 @@ from .. import option_table
 IOPT = (
     "kernel", "boundary", "integrator", "search", "sps", "filter_every", "verlet_every",
     "wm_kind", "filter_kind", "viscosity", "tensile", "xsph_walls", "dbc_every", "dbc_floor",
-    "dd_kind", "wm_absorb", "continuity_walls", "wall_density",
+    "dd_kind", "wm_absorb", "continuity_walls", "wall_density", "mdbc_slip",
 )
 ROPT = (
     "h", "dx", "rho0", "c0", "gamma", "g", "alpha_visc", "beta_visc", "nu", "nu_wall",
