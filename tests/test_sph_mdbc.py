@@ -6,7 +6,8 @@ fortran/sph/mdbc.f90; English et al. 2022, DualSPHysics' Boundary = 2).
    wall particle takes the field's value at its own position (to round-off, 1e-9 relative).
 2. The wall velocities of the slip modes (DualSPHysics' SlipMode 1-3) for a uniform flow,
    which the Shepard interpolation at the ghost node reproduces exactly.
-   A wall particle whose ghost node has no fluid within the kernel support takes rho0.
+   A wall particle whose ghost node has no fluid within the kernel support takes rho0, and
+   with physics.dbc_floor (default) none goes below rho0.
 3. The still tank at rest (cases/still_tank, dx = 0.02 m, 2 s): every layer of the bed
    under the tank's middle carries the hydrostatic pressure rho0 g (d - z) of its own
    depth within 2 % (the Tait density's compressibility accounts for up to 1 %). Measured
@@ -55,6 +56,22 @@ def test_linear_density_is_reproduced() -> None:
     assert rho[bed] == pytest.approx(field(st.x[bed], st.z[bed]), rel=1e-9)
     # the deeper layers extrapolate further: the field differs between them
     assert np.ptp(rho[bed]) > 30.0 * 0.02
+
+
+@pytest.mark.parametrize("floor", [True, False])
+def test_floor_at_rho0(floor: bool) -> None:
+    """Fluid below rho0 (a linear field from 995 at the bed up): the bed particles take the
+    extrapolated field below rho0 without physics.dbc_floor, rho0 with it (the default)."""
+    nml = sph.load_namelist("still_tank", {"physics.wall_density": "mdbc",
+                                           "physics.dbc_floor": floor})
+    st = sph.initial_state(nml)
+    f = st.kind == 0
+    st.rho[f] = 995.0 - 10.0 * st.z[f]
+    rho = _mdbc(nml, st)
+    gx = st.x + 2.0 * st.depth * st.nx
+    bed = (~f) & (st.nz > 0.5) & (gx > 0.1) & (gx < 0.5)
+    expected = np.maximum(995.0 - 10.0 * st.z[bed], RHO0) if floor else 995.0 - 10.0 * st.z[bed]
+    assert rho[bed] == pytest.approx(expected, rel=1e-9)
 
 
 @pytest.mark.parametrize("slip", ["vel0", "no_slip", "free_slip"])

@@ -13,7 +13,8 @@ theory over the same window (the paddle's own signal, ramp included, propagated 
 exact dispersion relation: what the window's front transient alone accounts for), the mean
 level over the window (mean of eta at the gauges) and the wall time. Settings: 'shipped' =
 plane_beach's SPH physics; 'delta' = Fourtakas et al. (2019) density diffusion with wall
-neighbours (fourtakas_full, delta = 0.1), alpha = 0.01, no density filter, no SPS.
+neighbours (fourtakas_full, delta = 0.1), alpha = 0.01, no density filter, no SPS; 'mdbc' =
+'shipped' with the wall densities of mDBC (English et al. 2022, physics.wall_density).
 Not a test: run it by hand, e.g.
 
     OMP_NUM_THREADS=2 .venv/bin/python tools/bench_wave_decay.py --dx 0.01 0.005 --heights \
@@ -56,6 +57,12 @@ SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
         "physics": {"alpha_visc": 0.01, "sps": False, "eps_xsph": 0.5,
                     "density_diffusion": "fourtakas_full", "delta": 0.1},
         "numerics": {"integrator": "predictor_corrector", "filter_every": 0},
+    },
+    "mdbc": {
+        "physics": {"alpha_visc": 0.02, "sps": True, "eps_xsph": 0.5,
+                    "density_diffusion": "none", "wall_density": "mdbc"},
+        "numerics": {"integrator": "predictor_corrector", "density_filter": "shepard",
+                     "filter_every": 30},
     },
 }
 

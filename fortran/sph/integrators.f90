@@ -11,7 +11,7 @@
 module sph_integrators
   use pywrap_kinds, only: dp, ERR_OK, ERR_UNSTABLE, ERR_NAN, ERR_STATE, ERR_INPUT, set_error
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, INT_PC, INT_SYMPLECTIC, &
-                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE, WALL_MDBC
+                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE
   use sph_eos, only: tait_sound_speed
   use sph_kernels, only: kernel_table, build_kernel_table
   use sph_forces, only: rates, compute_rates
@@ -372,13 +372,13 @@ contains
     end subroutine finish_step
 
     ! Density of a dynamic wall particle after an update: floored at rho0 as SPHysics'
-    ! step routines (Hughes & Graham 2009), unless dbc_floor is off; with mDBC the density
-    ! set at the last evaluation (its rate is zero), not floored (DualSPHysics).
+    ! step routines (Hughes & Graham 2009), unless dbc_floor is off (with mDBC its rate is
+    ! zero: the density set at the last evaluation).
     pure function wall_rho(r) result(v)
       real(dp), intent(in) :: r
       real(dp) :: v
       v = r
-      if (s%dbc_floor .and. s%wall_density /= WALL_MDBC) v = max(r, s%rho0)
+      if (s%dbc_floor) v = max(r, s%rho0)
     end function wall_rho
 
     ! The absorption state from absorb (d_0 of the state at the first call).

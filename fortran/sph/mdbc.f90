@@ -11,7 +11,10 @@
 ! and the wall particle takes rho_b = rho_g + grad rho . (x_b - x_g) (eq. 16). Where
 ! |det A| < 1e-3 (A is dimensionless in 2D) the zeroth-order Shepard value
 ! sum_j m_j W_gj / sum_j V_j W_gj is used, and rho0 where no fluid particle is within the
-! support of the ghost node.
+! support of the ghost node. With dbc_floor (the default) the result is floored at rho0, as
+! every dynamic wall density (DualSPHysics floors its boundary densities at rho0 after each
+! step): near the shoreline the extrapolation across a thin swash layer otherwise reaches
+! 700 kg/m3, and the wall pulls the fluid in.
 ! The velocity a wall particle shows the fluid in the pair sums (DualSPHysics' SlipMode):
 ! its prescribed one, zero or the paddle's (1, "DBC vel = 0"); 2 v_m - v_g, v_m the
 ! prescribed and v_g the Shepard-interpolated fluid velocity at the ghost node (2, no-slip:
@@ -98,6 +101,7 @@ contains
       else
         rnew(b) = rhs(1) / a(1, 1)
       end if
+      if (s%dbc_floor) rnew(b) = max(rnew(b), s%rho0)
       ug = ug / a(1, 1)
       wg = wg / a(1, 1)
       if (s%mdbc_slip == SLIP_NO_SLIP) then
