@@ -9,9 +9,11 @@
 !   A [rho_g, -d rho/dx, -d rho/dz]^T = sum_j m_j [W_gj, dW_gj/dx_g, dW_gj/dz_g]^T,
 !   A = sum_j V_j [W_gj, dW_gj/dx_g, dW_gj/dz_g]^T [1, x_g - x_j, z_g - z_j], V_j = m_j/rho_j,
 ! and the wall particle takes rho_b = rho_g + grad rho . (x_b - x_g) (eq. 16). Where
-! |det A| < 1e-3 (A is dimensionless in 2D) the zeroth-order Shepard value
-! sum_j m_j W_gj / sum_j V_j W_gj is used, and rho0 where no fluid particle is within the
-! support of the ghost node. With dbc_floor (the default) the result is floored at rho0, as
+! |det A| < 1e-3 (A is dimensionless in 2D), or where A is ill-conditioned, the zeroth-order
+! Shepard value sum_j m_j W_gj / sum_j V_j W_gj is used (as DualSPHysics v5.4's mDBC, which
+! takes the first order only where the infinity-norm condition number is at most 50; here
+! of A scaled to dimensionless entries, S A S^-1 with S = diag(1, dx, dx)), and rho0 where
+! no fluid particle is within the support of the ghost node. With dbc_floor (the default) the result is floored at rho0, as
 ! every dynamic wall density (DualSPHysics floors its boundary densities at rho0 after each
 ! step): near the shoreline the extrapolation across a thin swash layer otherwise reaches
 ! 700 kg/m3, and the wall pulls the fluid in.
@@ -34,6 +36,8 @@ module sph_mdbc
 
   ! English et al. (2022): below it the first-order system is taken as singular
   real(dp), parameter :: DET_LIMIT = 1.0e-3_dp
+  ! DualSPHysics v5.4 (mDBC): above it the first-order system is taken as ill-conditioned
+  real(dp), parameter :: COND_LIMIT = 50.0_dp
 
 contains
 
@@ -94,7 +98,7 @@ contains
         cycle
       end if
       det = det3(a)
-      if (abs(det) >= DET_LIMIT) then
+      if (abs(det) >= DET_LIMIT .and. condition(a, det, s%dx) <= COND_LIMIT) then
         sol = solve3(a, rhs, det)
         ! sol = [rho_g, -d rho/dx, -d rho/dz]; x_b - x_g = -2 d_b n_b
         rnew(b) = sol(1) + 2.0_dp * dwall(b) * (sol(2) * nxb(b) + sol(3) * nzb(b))
@@ -122,6 +126,26 @@ contains
     !$omp end parallel do
     rho = rnew
   end subroutine mdbc_densities
+
+  ! Infinity-norm condition number of S a S^-1, S = diag(1, dx, dx) (dimensionless entries),
+  ! det = det3(a), nonzero.
+  pure function condition(a, det, dx) result(c)
+    real(dp), intent(in) :: a(3, 3), det, dx
+    real(dp) :: c, as(3, 3), ai(3, 3), sc(3), e(3)
+    integer :: i, j
+    sc = [1.0_dp, dx, dx]
+    do j = 1, 3
+      do i = 1, 3
+        as(i, j) = sc(i) * a(i, j) / sc(j)
+      end do
+    end do
+    do j = 1, 3   ! the inverse column by column (det(S a S^-1) = det)
+      e = 0.0_dp
+      e(j) = 1.0_dp
+      ai(:, j) = solve3(as, e, det)
+    end do
+    c = maxval(sum(abs(as), 2)) * maxval(sum(abs(ai), 2))
+  end function condition
 
   pure function det3(a) result(d)
     real(dp), intent(in) :: a(3, 3)
