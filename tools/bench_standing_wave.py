@@ -1,0 +1,96 @@
+"""A standing wave in a closed tank: how much of its energy the SPH model keeps in the mode.
+
+Linear theory (Dean & Dalrymple 1991, sec. 4.9): in a tank of length L and depth d with
+walls at x = 0 and L, eta = a cos(kx) sin(omega t), k = 2 pi / L, omega^2 = g k tanh(kd),
+and at t = 0 the surface is flat and the velocity is
+u = -a omega cosh(kz)/sinh(kd) sin(kx), w = a omega sinh(kz)/sinh(kd) cos(kx) (z from the
+bed). The run starts from that state (hydrostatic density, the case's still tank otherwise)
+and every 0.1 s projects the fluid particles' velocity on the mode's shape: the mode's part of
+the kinetic energy against the total. In an inviscid fluid the mode keeps its energy; the
+script prints the mode's part at its kinetic-energy maxima (t = 0, T/2, T, ...) as a fraction
+of the first. What the mode loses while the total stays has gone into other motion (particle
+disorder), whatever the dissipative terms then make of it. No paddle, no bed friction of a
+flume: the bulk of the scheme alone. Not a test: run it by hand, e.g.
+
+    OMP_NUM_THREADS=1 .venv/bin/python tools/bench_standing_wave.py --dx 0.02 \\
+        --set physics.kernel=wendland --h-ratio 1.7
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from pywrap import sph
+
+D, A, L, G = 0.18, 0.01, 1.76, 9.81
+K = 2.0 * math.pi / L
+OMEGA = math.sqrt(G * K * math.tanh(K * D))
+T = 2.0 * math.pi / OMEGA
+
+
+def mode_shape(x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(u, w) of the mode per unit a omega at the phase of zero elevation (z from the bed)."""
+    return (-np.cosh(K * z) / np.sinh(K * D) * np.sin(K * x),
+            np.sinh(K * z) / np.sinh(K * D) * np.cos(K * x))
+
+
+def energies(x: np.ndarray, z: np.ndarray, u: np.ndarray, w: np.ndarray, m: np.ndarray
+             ) -> tuple[float, float]:
+    """Total kinetic energy of the particles and that of their projection on the mode."""
+    su, sw = mode_shape(x, z)
+    norm = np.sum(m * (su * su + sw * sw))
+    c = np.sum(m * (u * su + w * sw)) / norm
+    return float(0.5 * np.sum(m * (u * u + w * w))), float(0.5 * c * c * norm)
+
+
+def namelist(dx: float, h_ratio: float, overrides: list[str]) -> dict:
+    base = {"domain.xmax": L, "domain.dx": dx, "domain.h": h_ratio * dx, "domain.zmax": 0.4,
+            "domain.zmin": -0.05, "geometry.fluid_x1": [L], "geometry.fluid_z1": [D],
+            "geometry.still_water_level": D,
+            # the decay benchmark's 'shipped' physics
+            "physics.alpha_visc": 0.02, "physics.viscosity": "combined", "physics.sps": True,
+            "physics.eps_xsph": 0.5, "numerics.integrator": "predictor_corrector",
+            "numerics.density_filter": "shepard", "numerics.filter_every": 30}
+    return sph.load_namelist("still_tank", {**base, **dict(o.split("=", 1) for o in overrides)})
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dx", type=float, default=0.02)
+    ap.add_argument("--h-ratio", type=float, default=1.3, help="h / dx")
+    ap.add_argument("--periods", type=float, default=1.0)
+    ap.add_argument("--set", dest="overrides", action="append", default=[],
+                    metavar="GROUP.KEY=VALUE", help="change one namelist key (repeatable)")
+    args = ap.parse_args()
+    nml = namelist(args.dx, args.h_ratio, args.overrides)
+    st = sph.initial_state(nml)
+    f = st.kind == 0
+    su, sw = mode_shape(st.x[f], st.z[f])
+    st.u[f], st.w[f] = A * OMEGA * su, A * OMEGA * sw
+    e_mode = 0.25 * nml["physics"]["rho0"] * G * A * A * L
+    print(f"T = {T:.4f} s; mode energy of linear theory rho g a^2 L / 4 = {e_mode:.4f} J/m")
+    print("| t (s) | kinetic energy (J/m) | in the mode | mode's part at the maxima |")
+    print("|---|---|---|---|")
+    t_end = args.periods * T
+    halves = [0.5 * T * j for j in range(int(t_end / (0.5 * T) + 1e-9) + 1)]
+    times = sorted({round(0.1 * i, 9) for i in range(int(t_end / 0.1) + 1)} | set(halves))
+    start = time.perf_counter()
+    first = None
+    for t in times:
+        if t > 0.0:
+            sph.advance(st, nml, t)
+        f = st.kind == 0
+        total, mode = energies(st.x[f], st.z[f], st.u[f], st.w[f], st.mass[f])
+        first = mode if first is None else first
+        at_max = t in halves
+        print(f"| {t:.3f} | {total:.4f} | {mode:.4f} | "
+              f"{f'{mode / first:.2f}' if at_max else ''} |", flush=True)
+    print(f"wall time {time.perf_counter() - start:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
