@@ -25,8 +25,9 @@ module sph_api
   use sph_types, only: sph_settings, unpack_settings
   use sph_kernels, only: kernel_w, kernel_f, kernel_table, build_kernel_table
   use sph_eos, only: tait_pressure, tait_elastic_energy
-  use sph_neighbours, only: neighbours_all_pairs, neighbours_cells
-  use sph_forces, only: rates, compute_rates
+  use sph_neighbours, only: neighbours_all_pairs, neighbours_cells, cell_list, &
+                            build_cell_list
+  use sph_forces, only: rates, compute_rates, cell_size
   use sph_integrators, only: advance_state
   use sph_free_surface, only: position_divergence, surface_elevation, surface_elevation_kernel, &
                               surface_elevation_volume
@@ -74,7 +75,7 @@ contains
     type(sph_settings) :: s
     type(kernel_table) :: tab
     type(rates) :: rt
-    real(dp) :: rw(n)   ! rho with the wall densities of mDBC
+    real(dp), allocatable :: rw(:)   ! rho with the wall densities of mDBC
     call unpack_settings(iopt, ropt, s)
     call build_kernel_table(s%kernel, s%h, tab)
     rw = rho
@@ -188,9 +189,13 @@ contains
     real(dp), intent(out) :: ub(n), wb(n)
     type(sph_settings) :: s
     type(kernel_table) :: tab
+    type(cell_list) :: cl
     call unpack_settings(iopt, ropt, s)
     call build_kernel_table(s%kernel, s%h, tab)
-    call mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, ub, wb)
+    call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, cell_size(s), .false., cl)
+    ub = u
+    wb = w
+    call mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, cl, ub, wb)
   end subroutine mdbc_density
 
   ! Number of OpenMP threads the force loop will use (1 without OpenMP).

@@ -44,7 +44,8 @@ module sph_forces
     ! its wall line, within half a wall spacing of its normal) and in front of none (a
     ! two-sided wall such as the paddle has particles facing both ways)
     integer, allocatable :: crossed(:)
-    ! with mDBC: the velocity each particle shows in the pair sums (mdbc.f90's slip modes)
+    ! with mDBC: the velocity each wall particle shows in the pair sums (mdbc.f90's slip
+    ! modes; the fluid entries are not used)
     real(dp), allocatable :: ub(:), wb(:)
     real(dp) :: dt_cv = huge(1.0_dp)     ! min h / (c_a + max_b |mu_ab|)
     real(dp) :: fmax = 0.0_dp            ! max |dv/dt| of the fluid
@@ -118,7 +119,7 @@ contains
     dynamic = s%boundary == BC_DYNAMIC
     mdbc = dynamic .and. s%wall_density == WALL_MDBC
     if (mdbc) call mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, &
-                                  rt%ub, rt%wb)
+                                  rt%cl, rt%ub, rt%wb)
     sps = s%sps
     viscous = s%nu > 0.0_dp .or. s%nu_wall > 0.0_dp
     h = s%h
@@ -149,7 +150,7 @@ contains
     do sa = 1, na
       i = rt%cl%order(sa)
       rt%xs(sa) = x(i); rt%zs(sa) = z(i); rt%us(sa) = u(i); rt%ws(sa) = w(i)
-      if (mdbc) then
+      if (mdbc .and. kind(i) /= KIND_FLUID) then
         rt%us(sa) = rt%ub(i); rt%ws(sa) = rt%wb(i)
       end if
       rt%rs(sa) = rho(i); rt%ms(sa) = mass(i); rt%nxs(sa) = nxb(i); rt%nzs(sa) = nzb(i)

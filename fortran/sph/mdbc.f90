@@ -28,11 +28,11 @@ module sph_mdbc
   use pywrap_kinds, only: dp
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, KIND_MOVING, SLIP_NO_SLIP, &
                        SLIP_FREE_SLIP
-  use sph_kernels, only: kernel_table, table_lookup, kernel_support
-  use sph_neighbours, only: cell_list, build_cell_list, row_range, cell_of
+  use sph_kernels, only: kernel_table, table_lookup
+  use sph_neighbours, only: cell_list, row_range, cell_of
   implicit none
   private
-  public :: mdbc_densities, DET_LIMIT
+  public :: mdbc_densities
 
   ! English et al. (2022): below it the first-order system is taken as singular
   real(dp), parameter :: DET_LIMIT = 1.0e-3_dp
@@ -41,31 +41,31 @@ module sph_mdbc
 
 contains
 
-  ! Density of every dynamic wall particle from its ghost node (eqs. 13-16 above), and the
-  ! velocity (ub, wb) it shows the fluid (the slip modes above; ub, wb = u, w for fluid
-  ! particles); fluid densities are left unchanged.
-  subroutine mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, ub, wb)
+  ! Density of every dynamic wall particle from its ghost node (eqs. 13-16 above), in rho,
+  ! and the velocity (ub, wb) it shows the fluid (the slip modes above); fluid densities and
+  ! the fluid entries of ub, wb are left alone. cl: a cell list of the current particles
+  ! with cells at least the kernel support wide (the force loop's, or a Verlet list's cells
+  ! while that list is valid: a particle has moved at most half the skin since).
+  ! Only fluid densities are read and only wall densities written, so rho is updated in place.
+  subroutine mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, tab, cl, ub, wb)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), u(n), w(n), mass(n), nxb(n), nzb(n), dwall(n)
-    real(dp), intent(inout) :: rho(n)
-    real(dp), intent(out) :: ub(n), wb(n)
+    real(dp), intent(inout) :: rho(n), ub(n), wb(n)
     type(sph_settings), intent(in) :: s
     type(kernel_table), intent(in) :: tab
-    type(cell_list) :: cl
-    real(dp), allocatable :: rnew(:)
+    type(cell_list), intent(in) :: cl
     integer :: b, j, sb, d, s1, s2, c
-    real(dp) :: xg, zg, rx, rz, r2, wk, fk, v, a(3, 3), rhs(3), sol(3), det, ug, wg, vn, vm
-    call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, &
-                         kernel_support(s%kernel) * s%h, .false., cl)
-    allocate(rnew(n))
-    rnew = rho
-    ub = u
-    wb = w
+    real(dp) :: xg, zg, rx, rz, r2, wk, fk, v, a(3, 3), ai(3, 3), rhs(3), sol(3), sc(3), det, &
+                ug, wg, vn, vm
+    logical :: first   ! the first-order solution (a well-conditioned system)
+    sc = [1.0_dp, s%dx, s%dx]
     !$omp parallel do schedule(dynamic, 64) default(shared) &
-    !$omp private(b, j, sb, d, s1, s2, c, xg, zg, rx, rz, r2, wk, fk, v, a, rhs, sol, det, ug, &
-    !$omp wg, vn, vm)
+    !$omp private(b, j, sb, d, s1, s2, c, xg, zg, rx, rz, r2, wk, fk, v, a, ai, rhs, sol, det, &
+    !$omp ug, wg, vn, vm, first)
     do b = 1, n
       if (kind(b) == KIND_FLUID .or. kind(b) == KIND_REMOVED) cycle
+      ub(b) = u(b)
+      wb(b) = w(b)
       ug = 0.0_dp
       wg = 0.0_dp
       xg = x(b) + 2.0_dp * dwall(b) * nxb(b)
@@ -94,18 +94,28 @@ contains
         end do
       end do
       if (a(1, 1) <= 0.0_dp) then
-        rnew(b) = s%rho0   ! no fluid within the support of the ghost node
+        rho(b) = s%rho0   ! no fluid within the support of the ghost node
         cycle
       end if
-      det = det3(a)
-      if (abs(det) >= DET_LIMIT .and. condition(a, det, s%dx) <= COND_LIMIT) then
-        sol = solve3(a, rhs, det)
-        ! sol = [rho_g, -d rho/dx, -d rho/dz]; x_b - x_g = -2 d_b n_b
-        rnew(b) = sol(1) + 2.0_dp * dwall(b) * (sol(2) * nxb(b) + sol(3) * nzb(b))
-      else
-        rnew(b) = rhs(1) / a(1, 1)
+      ! the dimensionless S a S^-1, S = diag(1, dx, dx), and its inverse: its condition
+      ! number decides the order; a^-1 = S^-1 ai S gives the first-order solution
+      do j = 1, 3
+        a(:, j) = sc * a(:, j) / sc(j)
+      end do
+      det = det3(a)   ! det(S a S^-1) = det(a)
+      first = .false.
+      if (abs(det) >= DET_LIMIT) then
+        ai = inverse3(a, det)
+        first = maxval(sum(abs(a), 2)) * maxval(sum(abs(ai), 2)) <= COND_LIMIT
       end if
-      if (s%dbc_floor) rnew(b) = max(rnew(b), s%rho0)
+      if (first) then
+        sol = matmul(ai, sc * rhs) / sc
+        ! sol = [rho_g, -d rho/dx, -d rho/dz]; x_b - x_g = -2 d_b n_b
+        rho(b) = sol(1) + 2.0_dp * dwall(b) * (sol(2) * nxb(b) + sol(3) * nzb(b))
+      else
+        rho(b) = rhs(1) / a(1, 1)
+      end if
+      if (s%dbc_floor) rho(b) = max(rho(b), s%rho0)
       ug = ug / a(1, 1)
       wg = wg / a(1, 1)
       if (s%mdbc_slip == SLIP_NO_SLIP) then
@@ -124,28 +134,7 @@ contains
       end if
     end do
     !$omp end parallel do
-    rho = rnew
   end subroutine mdbc_densities
-
-  ! Infinity-norm condition number of S a S^-1, S = diag(1, dx, dx) (dimensionless entries),
-  ! det = det3(a), nonzero.
-  pure function condition(a, det, dx) result(c)
-    real(dp), intent(in) :: a(3, 3), det, dx
-    real(dp) :: c, as(3, 3), ai(3, 3), sc(3), e(3)
-    integer :: i, j
-    sc = [1.0_dp, dx, dx]
-    do j = 1, 3
-      do i = 1, 3
-        as(i, j) = sc(i) * a(i, j) / sc(j)
-      end do
-    end do
-    do j = 1, 3   ! the inverse column by column (det(S a S^-1) = det)
-      e = 0.0_dp
-      e(j) = 1.0_dp
-      ai(:, j) = solve3(as, e, det)
-    end do
-    c = maxval(sum(abs(as), 2)) * maxval(sum(abs(ai), 2))
-  end function condition
 
   pure function det3(a) result(d)
     real(dp), intent(in) :: a(3, 3)
@@ -155,16 +144,20 @@ contains
       + a(1, 3) * (a(2, 1) * a(3, 2) - a(2, 2) * a(3, 1))
   end function det3
 
-  ! Solution of a x = r by Cramer's rule (det: det3(a), nonzero).
-  pure function solve3(a, r, det) result(x)
-    real(dp), intent(in) :: a(3, 3), r(3), det
-    real(dp) :: x(3), m(3, 3)
-    integer :: k
-    do k = 1, 3
-      m = a
-      m(:, k) = r
-      x(k) = det3(m) / det
-    end do
-  end function solve3
+  ! Inverse of a 3x3 matrix, the adjugate over the determinant (det: det3(a), nonzero).
+  pure function inverse3(a, det) result(ai)
+    real(dp), intent(in) :: a(3, 3), det
+    real(dp) :: ai(3, 3)
+    ai(1, 1) = a(2, 2) * a(3, 3) - a(2, 3) * a(3, 2)
+    ai(1, 2) = a(1, 3) * a(3, 2) - a(1, 2) * a(3, 3)
+    ai(1, 3) = a(1, 2) * a(2, 3) - a(1, 3) * a(2, 2)
+    ai(2, 1) = a(2, 3) * a(3, 1) - a(2, 1) * a(3, 3)
+    ai(2, 2) = a(1, 1) * a(3, 3) - a(1, 3) * a(3, 1)
+    ai(2, 3) = a(1, 3) * a(2, 1) - a(1, 1) * a(2, 3)
+    ai(3, 1) = a(2, 1) * a(3, 2) - a(2, 2) * a(3, 1)
+    ai(3, 2) = a(1, 2) * a(3, 1) - a(1, 1) * a(3, 2)
+    ai(3, 3) = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)
+    ai = ai / det
+  end function inverse3
 
 end module sph_mdbc
