@@ -58,13 +58,9 @@ SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
                     "density_diffusion": "fourtakas_full", "delta": 0.1},
         "numerics": {"integrator": "predictor_corrector", "filter_every": 0},
     },
-    "mdbc": {
-        "physics": {"alpha_visc": 0.02, "sps": True, "eps_xsph": 0.5,
-                    "density_diffusion": "none", "wall_density": "mdbc"},
-        "numerics": {"integrator": "predictor_corrector", "density_filter": "shepard",
-                     "filter_every": 30},
-    },
 }
+SETTINGS["mdbc"] = {**SETTINGS["shipped"],
+                    "physics": {**SETTINGS["shipped"]["physics"], "wall_density": "mdbc"}}
 
 
 def measurement(settle: float = 2.0, window: float = 1.0) -> tuple[float, float, float]:
