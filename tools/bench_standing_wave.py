@@ -19,12 +19,21 @@ flume: the bulk of the scheme alone. Not a test: run it by hand, e.g.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 
 from pywrap import sph
+
+# the decay benchmark's settings (its 'shipped' physics is the default here)
+_SPEC = importlib.util.spec_from_file_location(
+    "bench_wave_decay", Path(__file__).with_name("bench_wave_decay.py"))
+assert _SPEC is not None and _SPEC.loader is not None
+decay_bench = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(decay_bench)
 
 D, A, L, G = 0.18, 0.01, 1.76, 9.81
 K = 2.0 * math.pi / L
@@ -50,11 +59,10 @@ def energies(x: np.ndarray, z: np.ndarray, u: np.ndarray, w: np.ndarray, m: np.n
 def namelist(dx: float, h_ratio: float, overrides: list[str]) -> dict:
     base = {"domain.xmax": L, "domain.dx": dx, "domain.h": h_ratio * dx, "domain.zmax": 0.4,
             "domain.zmin": -0.05, "geometry.fluid_x1": [L], "geometry.fluid_z1": [D],
-            "geometry.still_water_level": D,
-            # the decay benchmark's 'shipped' physics
-            "physics.alpha_visc": 0.02, "physics.viscosity": "combined", "physics.sps": True,
-            "physics.eps_xsph": 0.5, "numerics.integrator": "predictor_corrector",
-            "numerics.density_filter": "shepard", "numerics.filter_every": 30}
+            "geometry.still_water_level": D, "physics.viscosity": "combined"}
+    base.update({f"{group}.{key}": value
+                 for group, keys in decay_bench.SETTINGS["shipped"].items()
+                 for key, value in keys.items()})
     return sph.load_namelist("still_tank", {**base, **dict(o.split("=", 1) for o in overrides)})
 
 
