@@ -45,9 +45,11 @@ def test_surface_particles() -> None:
 
 def test_eta_volume_lattice_and_mass() -> None:
     """eta_method 'volume': exact (1e-9 m) on the flat part of the initial lattices (the cubic
-    B-spline of knot spacing dx is a partition of unity there), within dx/2 rms on the slope
-    (where the lattice is a staircase), and its integral over the tank is the fluid volume
-    N m / rho0 (mass conservation) whatever the particles' arrangement."""
+    B-spline of knot spacing dx is a partition of unity there) and on the slope (the floor
+    keeps each column's own gap to the staircase of the lattice), within dx/2 rms in the
+    last 3 cm of depth at the shoreline (the median gap there), and its integral over the
+    tank is the fluid volume N m / rho0 (mass conservation) whatever the particles'
+    arrangement."""
     for case in ("still_tank", "plane_beach", "sphysics_case3"):
         nml = sph.load_namelist(case, {"output.eta_method": "volume"})
         st = sph.initial_state(nml)
@@ -62,9 +64,11 @@ def test_eta_volume_lattice_and_mass() -> None:
         flat = inner & (xg < min(geo["beach_x0"] - 0.03, 0.97))
         slope = inner & (xg > geo["beach_x0"] + 0.03) & (
             sph.bed_height(xg, geo) < geo["still_water_level"] - 0.03)
+        shore = inner & (sph.bed_height(xg, geo) >= geo["still_water_level"] - 0.03)
         assert np.max(np.abs(eta[flat])) < 1e-9, case
         if slope.any():
-            assert np.sqrt(np.mean(eta[slope] ** 2)) < 0.5 * dx, case
+            assert np.max(np.abs(eta[slope])) < 1e-9, case
+            assert np.sqrt(np.nanmean(eta[shore] ** 2)) < 0.5 * dx, case
         # scramble the particles by dx/3: the mass per length, not the arrangement, counts
         rng = np.random.default_rng(1)
         f = st.kind == FLUID

@@ -354,8 +354,8 @@ def fluid_floor(nml: dict[str, dict[str, Any]], xg: np.ndarray) -> np.ndarray:
     is wet; shoreward of the initial shoreline the bed plus the last such gap. It is the bed
     where the lattice starts at the bed surface (the flat part with dynamic boundaries), and
     lies above it where the lattice keeps clear of the boundary particles (repulsive walls,
-    the slope of dynamic ones), so eta = 0 at t = 0 (the gap is a running median over
-    +-0.1 m of the lattice's own)."""
+    the slope of dynamic ones), so eta = 0 at t = 0 (the gap is each column's own, where it is
+    within dx of its running median over +-0.1 m)."""
     geo = nml["geometry"]
     xg = np.asarray(xg, dtype=float)
     bed = bed_height(xg, geo)
@@ -376,11 +376,16 @@ def fluid_floor(nml: dict[str, dict[str, Any]], xg: np.ndarray) -> np.ndarray:
     if not full.any():
         return bed
     gap = (swl - bed - depth0)[full]  # < 0 where the initial fluid is compressed (SPHysics fill)
-    # running median over +-0.1 m: single empty columns of the lattice (between two fluid
-    # boxes) close in the first steps and must not stay in the floor
+    # each column keeps its own gap (on a slope the lattice is a staircase: the gap is a
+    # sawtooth within one dx), except where it departs from the running median over +-0.1 m
+    # by more than dx: single empty columns of the lattice (between two fluid boxes), which
+    # close in the first steps and must not stay in the floor. Outside the full columns (the
+    # shoreline, the ends of the fluid) the floor takes the median gap
     xf = xg[full]
-    gap = np.array([np.median(gap[np.abs(xf - xc) <= 0.1]) for xc in xf])
-    return bed + np.interp(xg, xf, gap)
+    med = np.array([np.median(gap[np.abs(xf - xc) <= 0.1]) for xc in xf])
+    own = np.interp(xg, xf, med)
+    own[full] = np.where(np.abs(gap - med) > dx, med, gap)
+    return bed + own
 
 
 def _floor(nml: dict[str, dict[str, Any]], xg: np.ndarray, floor: np.ndarray | None
