@@ -124,3 +124,30 @@ def test_gauges_that_cannot_separate_leave_the_other_metrics() -> None:
         cmp = compare(_bous(t), _sph(t), flat_gauges=(0.5, 0.51))
     assert "reflection_coefficient" not in cmp
     assert cmp.phase_lag.values == pytest.approx(TAU, abs=0.01)
+
+
+def test_columns_the_paddle_reaches_are_left_out() -> None:
+    """A paddle (moving boundary particles below still water) swinging between x = 0.12 and
+    0.14 m, with the SPH eta spoiled (-50 mm, as the columns it sweeps read) up to 0.15 m:
+    the comparison starts one kernel support (2h = 0.026 m) shoreward of its furthest
+    position, and the flat-bed metrics are those of the undisturbed run."""
+    t = np.round(np.arange(0, 30.0 + 1e-9, 0.07), 10)
+    clean = compare(_bous(t), _sph(t))
+    sph = _sph(t)
+    n = 5
+    xp = 0.13 + 0.01 * np.sin(2 * np.pi / T * t)[:, None] + np.zeros(n)
+    zp = np.tile(np.linspace(0.02, 0.16, n), (t.size, 1))
+    paddle = {"x": xp, "z": zp, "u": np.zeros_like(xp), "w": np.zeros_like(xp),
+              "kind": np.full(xp.shape, 2, np.int8)}
+    extra = xr.Dataset({k: (("time", "particle"), v) for k, v in paddle.items()},
+                       coords={"time": t})
+    sph = xr.concat([sph, extra], dim="particle", data_vars="minimal", coords="minimal",
+                    compat="override")
+    sph["eta"] = sph.eta.where(sph.x_eta > 0.15, -0.05)
+    cmp = compare(_bous(t), sph)
+    assert float(cmp.x.min()) == pytest.approx(0.2)  # the first Boussinesq point > 0.166 m
+    for v in ("eta_rmse", "height_rmse"):  # the 10 % gain and the lag alone
+        assert float(cmp[v].sel(region="flat")) == pytest.approx(
+            float(clean[v].sel(region="flat")), rel=0.05), v
+    # the three spoiled Boussinesq points would pull the bias to about -9 mm
+    assert abs(float(cmp.eta_bias.sel(region="flat"))) < 0.05e-3

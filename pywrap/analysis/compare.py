@@ -39,6 +39,7 @@ PAPER_TIMES = (28.0, 28.7, 29.4)
 FLAT_GAUGES = (0.25, 0.5, 0.75)  # m: flat-bed gauges of the incident-wave check
 REGIONS = ("flat", "slope", "surf")
 MODELS = ("boussinesq", "sph")
+MOVING_KIND = 2  # sph.nc particle kind of the moving (paddle) boundary particles
 
 
 def wave_height(t: np.ndarray, eta: np.ndarray, period: float) -> np.ndarray:
@@ -323,10 +324,29 @@ class _Common:
         return self.t_all[self.win]
 
 
+def paddle_reach(sph: xr.Dataset) -> float:
+    """x up to which the SPH paddle reaches the water: the most shoreward position of its
+    particles below the still-water level plus one kernel support (the free-surface
+    estimators see the paddle that far), over every snapshot; -inf without a paddle."""
+    from ..models.sph.config import kernel_support
+
+    moving = sph.kind.values == MOVING_KIND
+    if not moving.any():
+        return -math.inf
+    nml = namelist_of(sph)
+    below = moving & (sph.z.values <= float(nml["geometry"]["still_water_level"]))
+    if not below.any():
+        return -math.inf
+    support = kernel_support(str(nml.get("physics", {}).get("kernel", "cubic")))
+    return float(sph.x.values[below].max()) + support * float(nml["domain"]["h"])
+
+
 def _common_grid(bous: xr.Dataset, sph: xr.Dataset) -> tuple[np.ndarray, np.ndarray,
                                                               np.ndarray]:
-    """x (Boussinesq points inside the SPH domain), their mask and the common times."""
+    """x (Boussinesq points inside the SPH domain, shoreward of the paddle's reach), their
+    mask and the common times."""
     x_lo, x_hi = float(sph.x_eta.min()), float(sph.x_eta.max())
+    x_lo = max(x_lo, paddle_reach(sph))
     xb = bous.x.values
     inside = (xb >= x_lo - 1e-9) & (xb <= x_hi + 1e-9)
     x = xb[inside]
