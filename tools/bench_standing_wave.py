@@ -71,6 +71,8 @@ def main() -> None:
     ap.add_argument("--dx", type=float, default=0.02)
     ap.add_argument("--h-ratio", type=float, default=1.3, help="h / dx")
     ap.add_argument("--periods", type=float, default=1.0)
+    ap.add_argument("--amplitude", type=float, default=A,
+                    help="a (m); the default 0.01 m is an Ursell number H L^2 / d^3 of 10.6")
     ap.add_argument("--set", dest="overrides", action="append", default=[],
                     metavar="GROUP.KEY=VALUE", help="change one namelist key (repeatable)")
     args = ap.parse_args()
@@ -78,8 +80,9 @@ def main() -> None:
     st = sph.initial_state(nml)
     f = st.kind == 0
     su, sw = mode_shape(st.x[f], st.z[f])
-    st.u[f], st.w[f] = A * OMEGA * su, A * OMEGA * sw
-    e_mode = 0.25 * nml["physics"]["rho0"] * G * A * A * L
+    a = args.amplitude
+    st.u[f], st.w[f] = a * OMEGA * su, a * OMEGA * sw
+    e_mode = 0.25 * nml["physics"]["rho0"] * G * a * a * L
     print(f"T = {T:.4f} s; mode energy of linear theory rho g a^2 L / 4 = {e_mode:.4f} J/m")
     print("| t (s) | kinetic energy (J/m) | in the mode | mode's part at the maxima |")
     print("|---|---|---|---|")
