@@ -50,8 +50,10 @@ def test_eta_volume_lattice_and_mass() -> None:
     last 3 cm of depth at the shoreline (the median gap there), and its integral over the
     tank is the fluid volume N m / rho0 (mass conservation) whatever the particles'
     arrangement."""
-    for case in ("still_tank", "plane_beach", "sphysics_case3"):
-        nml = sph.load_namelist(case, {"output.eta_method": "volume"})
+    for case, width in (("still_tank", 1), ("plane_beach", 1), ("sphysics_case3", 1),
+                        ("plane_beach", 3)):  # a B-spline 3 dx wide is exact on it too
+        nml = sph.load_namelist(case, {"output.eta_method": "volume",
+                                       "output.eta_volume_width": width})
         st = sph.initial_state(nml)
         xg = sph.eta_grid(nml)
         eta, _ = sph.surface(st, nml, xg)

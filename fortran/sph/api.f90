@@ -132,11 +132,12 @@ contains
   ! Surface elevation on xg (free_surface.f90) and the position divergence of each particle.
   ! method 1: column top (highest counted particle + dx/2); 2: kernel level set 1/2;
   ! 3: depth-integrated particle volume above floor_z, mirrored at the end walls x_lo, x_hi
-  ! (floor_z, x_lo, x_hi are used by method 3 only).
-  subroutine free_surface(n, x, z, rho, mass, kind, iopt, ropt, min_nb, method, ng, xg, dxg, &
-                          floor_z, x_lo, x_hi, eta, divr)
+  ! (floor_z, x_lo, x_hi and the B-spline's knot spacing vol_width are used by method 3 only).
+  subroutine free_surface(n, x, z, rho, mass, kind, iopt, ropt, min_nb, method, vol_width, ng, &
+                          xg, dxg, floor_z, x_lo, x_hi, eta, divr)
     integer, intent(in) :: n, kind(n), min_nb, ng, method
     real(dp), intent(in) :: x(n), z(n), rho(n), mass(n), xg(ng), dxg, floor_z(ng), x_lo, x_hi
+    real(dp), intent(in) :: vol_width
     integer, intent(in) :: iopt(19)
     real(dp), intent(in) :: ropt(36)
     real(dp), intent(out) :: eta(ng), divr(n)
@@ -158,8 +159,8 @@ contains
       call surface_elevation_kernel(n, x, z, rho, mass, kind, nfl, min_nb, s, tab, ng, xg, &
                                     top, eta)
     else if (method == 3) then
-      call surface_elevation_volume(n, x, mass, kind, s%rho0, s%dx, s%z_swl, x_lo, x_hi, ng, &
-                                    xg, floor_z, eta)
+      call surface_elevation_volume(n, x, mass, kind, s%rho0, s%dx, vol_width, s%z_swl, x_lo, &
+                                    x_hi, ng, xg, floor_z, eta)
     end if
   end subroutine free_surface
 

@@ -157,16 +157,19 @@ contains
   ! rho0, D(x_g) = sum_b (m_b/rho0) w(x_g - x_b) (the volume the water would fill if it were
   ! incompressible, as in the Boussinesq model: the Tait compression, g d^2/(2 c0^2) of depth,
   ! is an artefact of the low c0 and is left out), with w the 1D cubic B-spline of knot
-  ! spacing dx (Monaghan 1992 eq. 2.5 in 1D with h = dx, normalisation 2/(3dx), support 2dx),
-  ! a partition of unity on the initial lattice, so a flat lattice gives D = depth exactly;
+  ! spacing b = width (Monaghan 1992 eq. 2.5 in 1D with h = b, normalisation 2/(3b), support
+  ! 2b). With b a whole number of dx it is a partition of unity on the initial lattice (b/dx
+  ! interleaved families of shifts by b, each summing to 1), so a flat lattice gives
+  ! D = depth exactly;
   ! eta = z_floor(x_g) + D - z_swl; z_floor is the lower edge of the fluid (the bed, plus
-  ! the gap a repulsive wall keeps). Each particle within 2dx of an end wall (x_lo, x_hi;
+  ! the gap a repulsive wall keeps). Each particle within 2b of an end wall (x_lo, x_hi;
   ! -huge/huge: none) has a mirror image behind it, so a lattice stays flat up to the wall.
   ! The integral of D over the tank is the fluid volume exactly; depths below dx/4 are dry.
-  subroutine surface_elevation_volume(n, x, mass, kind, rho0, dx, z_swl, x_lo, x_hi, ng, xg, &
-                                      floor_z, eta)
+  subroutine surface_elevation_volume(n, x, mass, kind, rho0, dx, width, z_swl, x_lo, x_hi, ng, &
+                                      xg, floor_z, eta)
     integer, intent(in) :: n, kind(n), ng
-    real(dp), intent(in) :: x(n), mass(n), rho0, dx, z_swl, x_lo, x_hi, xg(ng), floor_z(ng)
+    real(dp), intent(in) :: x(n), mass(n), rho0, dx, width, z_swl, x_lo, x_hi, xg(ng), &
+                            floor_z(ng)
     real(dp), intent(out) :: eta(ng)
     real(dp) :: depth(ng), v, xi(3)
     integer :: i, j
@@ -176,7 +179,7 @@ contains
       v = mass(i) / rho0
       xi = [x(i), 2.0_dp * x_lo - x(i), 2.0_dp * x_hi - x(i)]
       do j = 1, 3
-        if (j > 1 .and. abs(xi(j) - x(i)) >= 4.0_dp * dx) cycle
+        if (j > 1 .and. abs(xi(j) - x(i)) >= 4.0_dp * width) cycle
         call deposit(xi(j), v)
       end do
     end do
@@ -188,17 +191,17 @@ contains
 
   contains
 
-    ! depth(k) += v w(x_g(k) - xb) over the grid points within 2dx of xb
+    ! depth(k) += v w(x_g(k) - xb) over the grid points within 2b of xb
     subroutine deposit(xb, vb)
       real(dp), intent(in) :: xb, vb
       real(dp) :: q, w, dxg
       integer :: k, k1, k2
       dxg = 1.0_dp
       if (ng > 1) dxg = xg(2) - xg(1)
-      k1 = max(1, ceiling((xb - 2.0_dp * dx - xg(1)) / dxg) + 1)
-      k2 = min(ng, floor((xb + 2.0_dp * dx - xg(1)) / dxg) + 1)
+      k1 = max(1, ceiling((xb - 2.0_dp * width - xg(1)) / dxg) + 1)
+      k2 = min(ng, floor((xb + 2.0_dp * width - xg(1)) / dxg) + 1)
       do k = k1, k2
-        q = abs(xg(k) - xb) / dx
+        q = abs(xg(k) - xb) / width
         if (q < 1.0_dp) then
           w = 1.0_dp - 1.5_dp * q * q + 0.75_dp * q**3
         else if (q < 2.0_dp) then
@@ -206,7 +209,7 @@ contains
         else
           w = 0.0_dp
         end if
-        depth(k) = depth(k) + vb * w * 2.0_dp / (3.0_dp * dx)
+        depth(k) = depth(k) + vb * w * 2.0_dp / (3.0_dp * width)
       end do
     end subroutine deposit
 

@@ -194,6 +194,10 @@ SPH_SCHEMA: Schema = {
                             "particle volume", choices=ETA_METHODS),
         "eta_min_neighbours": Param("int", 3, "fluid neighbours a particle needs to count in "
                                     "eta", lo=0, hi=50),
+        "eta_volume_width": Param("int", 1, "knot spacing, in dx, of the cubic B-spline that "
+                                  "spreads each particle's volume along x (eta_method "
+                                  "'volume'); every whole number keeps a lattice exact",
+                                  lo=1, hi=20),
         "gauges_x": Param("floats", [], "x of the wave gauges", "m", lo=-LENGTH, hi=LENGTH),
         "probes": Param("floats", [], "probe points x1, z1, x2, z2, ... (z from the floor): "
                         "pressure, velocity and density by Shepard-normalised kernel "

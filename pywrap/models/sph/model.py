@@ -348,6 +348,11 @@ def eta_grid(nml: dict[str, dict[str, Any]]) -> np.ndarray:
     return np.arange(d["xmin"] + 0.5 * de, d["xmax"], de)
 
 
+def volume_width(nml: dict[str, dict[str, Any]]) -> float:
+    """Knot spacing (m) of the B-spline of eta_method 'volume'."""
+    return float(nml["output"]["eta_volume_width"]) * nml["domain"]["dx"]
+
+
 def fluid_floor(nml: dict[str, dict[str, Any]], xg: np.ndarray) -> np.ndarray:
     """Lower edge of the fluid at xg (eta_method 'volume'): the still-water level minus the
     depth the initial lattice fills, D0 = mass per length / rho0, wherever the initial lattice
@@ -365,8 +370,8 @@ def fluid_floor(nml: dict[str, dict[str, Any]], xg: np.ndarray) -> np.ndarray:
              else np.full(p.n, nml["physics"]["rho0"] * nml["domain"]["dx"] ** 2))
     eta0, _ = _api().free_surface(p.x, p.z, np.full(p.n, nml["physics"]["rho0"]), mass0,
                                   p.kind.astype(np.int32), *_pack_options(nml), 0,
-                                  ETA_METHODS.index("volume") + 1, xg, float(xg[1] - xg[0]),
-                                  bed, *end_walls(nml))
+                                  ETA_METHODS.index("volume") + 1, volume_width(nml), xg,
+                                  float(xg[1] - xg[0]), bed, *end_walls(nml))
     swl = geo["still_water_level"]
     depth0 = np.where(eta0 < -1e30, 0.0, eta0 + swl - bed)
     x_fluid = p.x[f]
@@ -412,8 +417,9 @@ def surface(state: State, nml: dict[str, dict[str, Any]], xg: np.ndarray,
     out = nml["output"]
     eta, divr = _api().free_surface(state.x, state.z, state.rho, state.mass, state.kind, iopt,
                                     ropt, int(out["eta_min_neighbours"]),
-                                    ETA_METHODS.index(out["eta_method"]) + 1, xg, dxg,
-                                    _floor(nml, xg, floor), *end_walls(nml))
+                                    ETA_METHODS.index(out["eta_method"]) + 1,
+                                    volume_width(nml), xg, dxg, _floor(nml, xg, floor),
+                                    *end_walls(nml))
     eta = np.where(eta < -1e30, np.nan, eta)
     return eta, divr
 
