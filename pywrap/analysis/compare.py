@@ -33,13 +33,14 @@ import xarray as xr
 
 from .. import __version__
 from ..errors import CaseError
+from ..models.sph.config import SPH_SCHEMA, kernel_support
+from ..models.sph.geometry import MOVING
 from . import matching, reflection
 
 PAPER_TIMES = (28.0, 28.7, 29.4)
 FLAT_GAUGES = (0.25, 0.5, 0.75)  # m: flat-bed gauges of the incident-wave check
 REGIONS = ("flat", "slope", "surf")
 MODELS = ("boussinesq", "sph")
-MOVING_KIND = 2  # sph.nc particle kind of the moving (paddle) boundary particles
 
 
 def wave_height(t: np.ndarray, eta: np.ndarray, period: float) -> np.ndarray:
@@ -328,16 +329,15 @@ def paddle_reach(sph: xr.Dataset) -> float:
     """x up to which the SPH paddle reaches the water: the most shoreward position of its
     particles below the still-water level plus one kernel support (the free-surface
     estimators see the paddle that far), over every snapshot; -inf without a paddle."""
-    from ..models.sph.config import kernel_support
-
-    moving = sph.kind.values == MOVING_KIND
+    moving = sph.kind.values == MOVING
     if not moving.any():
         return -math.inf
     nml = namelist_of(sph)
     below = moving & (sph.z.values <= float(nml["geometry"]["still_water_level"]))
     if not below.any():
         return -math.inf
-    support = kernel_support(str(nml.get("physics", {}).get("kernel", "cubic")))
+    kernel = nml.get("physics", {}).get("kernel", SPH_SCHEMA["physics"]["kernel"].default)
+    support = kernel_support(str(kernel))
     return float(sph.x.values[below].max()) + support * float(nml["domain"]["h"])
 
 

@@ -356,11 +356,11 @@ def volume_width(nml: dict[str, dict[str, Any]]) -> float:
 def fluid_floor(nml: dict[str, dict[str, Any]], xg: np.ndarray) -> np.ndarray:
     """Lower edge of the fluid at xg (eta_method 'volume'): the still-water level minus the
     depth the initial lattice fills, D0 = mass per length / rho0, wherever the initial lattice
-    is wet; shoreward of the initial shoreline the bed plus the last such gap. It is the bed
-    where the lattice starts at the bed surface (the flat part with dynamic boundaries), and
-    lies above it where the lattice keeps clear of the boundary particles (repulsive walls,
-    the slope of dynamic ones), so eta = 0 at t = 0 (the gap is each column's own, where it is
-    within dx of its running median over +-0.1 m)."""
+    is wet; shoreward of the initial shoreline the bed plus the last median gap (below). It
+    is the bed where the lattice starts at the bed surface (the flat part with dynamic
+    boundaries), and lies above it where the lattice keeps clear of the boundary particles
+    (repulsive walls, the slope of dynamic ones), so eta = 0 at t = 0 (the gap is each
+    column's own, where it is within dx of its running median over +-0.1 m)."""
     geo = nml["geometry"]
     xg = np.asarray(xg, dtype=float)
     bed = bed_height(xg, geo)
