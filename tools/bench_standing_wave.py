@@ -22,7 +22,9 @@ import argparse
 import importlib.util
 import math
 import time
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -56,14 +58,32 @@ def energies(x: np.ndarray, z: np.ndarray, u: np.ndarray, w: np.ndarray, m: np.n
     return float(0.5 * np.sum(m * (u * u + w * w))), float(0.5 * c * c * norm)
 
 
-def namelist(dx: float, h_ratio: float, overrides: list[str]) -> dict:
+def namelist(dx: float, h_ratio: float, overrides: list[str] | dict[str, Any]) -> dict:
+    """The tank's namelist with the decay benchmark's 'shipped' physics, then `overrides`
+    ("group.key=value" strings or a {"group.key": value} dict)."""
     base = {"domain.xmax": L, "domain.dx": dx, "domain.h": h_ratio * dx, "domain.zmax": 0.4,
             "domain.zmin": -0.05, "geometry.fluid_x1": [L], "geometry.fluid_z1": [D],
             "geometry.still_water_level": D, "physics.viscosity": "combined"}
     base.update({f"{group}.{key}": value
                  for group, keys in decay_bench.SETTINGS["shipped"].items()
                  for key, value in keys.items()})
-    return sph.load_namelist("still_tank", {**base, **dict(o.split("=", 1) for o in overrides)})
+    extra = overrides if isinstance(overrides, dict) else dict(
+        o.split("=", 1) for o in overrides)
+    return sph.load_namelist("still_tank", {**base, **extra})
+
+
+def run(nml: dict, a: float, times: list[float]) -> Iterator[tuple[float, float, float]]:
+    """Start the tank flat with the mode's linear velocity field of amplitude a and advance it
+    through `times`, yielding (t, total kinetic energy, the mode's part) at each (J/m)."""
+    st = sph.initial_state(nml)
+    f = st.kind == 0
+    su, sw = mode_shape(st.x[f], st.z[f])
+    st.u[f], st.w[f] = a * OMEGA * su, a * OMEGA * sw
+    for t in times:
+        if t > 0.0:
+            sph.advance(st, nml, t)
+        f = st.kind == 0
+        yield (t, *energies(st.x[f], st.z[f], st.u[f], st.w[f], st.mass[f]))
 
 
 def main() -> None:
@@ -77,11 +97,7 @@ def main() -> None:
                     metavar="GROUP.KEY=VALUE", help="change one namelist key (repeatable)")
     args = ap.parse_args()
     nml = namelist(args.dx, args.h_ratio, args.overrides)
-    st = sph.initial_state(nml)
-    f = st.kind == 0
-    su, sw = mode_shape(st.x[f], st.z[f])
     a = args.amplitude
-    st.u[f], st.w[f] = a * OMEGA * su, a * OMEGA * sw
     e_mode = 0.25 * nml["physics"]["rho0"] * G * a * a * L
     print(f"T = {T:.4f} s; mode energy of linear theory rho g a^2 L / 4 = {e_mode:.4f} J/m")
     print("| t (s) | kinetic energy (J/m) | in the mode | mode's part at the maxima |")
@@ -91,15 +107,10 @@ def main() -> None:
     times = sorted({round(0.1 * i, 9) for i in range(int(t_end / 0.1) + 1)} | set(halves))
     start = time.perf_counter()
     first = None
-    for t in times:
-        if t > 0.0:
-            sph.advance(st, nml, t)
-        f = st.kind == 0
-        total, mode = energies(st.x[f], st.z[f], st.u[f], st.w[f], st.mass[f])
+    for t, total, mode in run(nml, a, times):
         first = mode if first is None else first
-        at_max = t in halves
         print(f"| {t:.3f} | {total:.4f} | {mode:.4f} | "
-              f"{f'{mode / first:.2f}' if at_max else ''} |", flush=True)
+              f"{f'{mode / first:.2f}' if t in halves else ''} |", flush=True)
     print(f"wall time {time.perf_counter() - start:.0f} s")
 
 

@@ -14,7 +14,9 @@ exact dispersion relation: what the window's front transient alone accounts for)
 level over the window (mean of eta at the gauges) and the wall time. Settings: 'shipped' =
 plane_beach's SPH physics; 'delta' = Fourtakas et al. (2019) density diffusion with wall
 neighbours (fourtakas_full, delta = 0.1), alpha = 0.01, no density filter, no SPS; 'mdbc' =
-'shipped' with the wall densities of mDBC (English et al. 2022, physics.wall_density).
+'shipped' with the wall densities of mDBC (English et al. 2022, physics.wall_density);
+'wendland_sps' = SPHysics' Wendland kernel at h = 2.0 dx with its laminar + SPS viscosity
+(i_visc 3, nu = 1e-6 m2/s: no artificial viscosity), the Shepard filter of 'shipped'.
 Not a test: run it by hand, e.g.
 
     OMP_NUM_THREADS=2 .venv/bin/python tools/bench_wave_decay.py --dx 0.01 0.005 --heights \
@@ -61,6 +63,12 @@ SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
 }
 SETTINGS["mdbc"] = {**SETTINGS["shipped"],
                     "physics": {**SETTINGS["shipped"]["physics"], "wall_density": "mdbc"}}
+SETTINGS["wendland_sps"] = {
+    "physics": {"kernel": "wendland", "viscosity": "laminar_sps", "nu": 1e-6, "eps_xsph": 0.5,
+                "density_diffusion": "none"},
+    "numerics": SETTINGS["shipped"]["numerics"],
+}
+H_RATIO = {"wendland_sps": 2.0}  # h / dx of each setting; 1.3 (SPHysics Case 3) otherwise
 
 
 def measurement(settle: float = 2.0, window: float = 1.0) -> tuple[float, float, float]:
@@ -78,7 +86,7 @@ def flume(dx: float, setting: str, settle: float = 2.0, window: float = 1.0
     t0, t1, x_end = measurement(settle, window)
     nml = {
         "domain": {"xmin": 0.0, "xmax": x_end, "zmin": -0.05, "zmax": 0.4, "dx": dx,
-                   "h": 1.3 * dx},
+                   "h": H_RATIO.get(setting, 1.3) * dx},
         "geometry": {"bed_z": 0.0, "beach_x0": x_end - 1.0, "beach_slope": 0.1,
                      "fluid_x0": [X_PADDLE], "fluid_x1": [x_end], "fluid_z0": [0.0],
                      "fluid_z1": [D], "still_water_level": D},
