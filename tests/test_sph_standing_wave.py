@@ -28,9 +28,6 @@ _SPEC.loader.exec_module(bench)
 @pytest.mark.slow
 def test_wendland_laminar_sps_keeps_the_standing_mode() -> None:
     setting = "wendland_sps"
-    keys = {f"{group}.{key}": value
-            for group, values in bench.decay_bench.SETTINGS[setting].items()
-            for key, value in values.items()}
-    nml = bench.namelist(0.02, bench.decay_bench.H_RATIO[setting], keys)
+    nml = bench.namelist(0.02, bench.decay_bench.H_RATIO[setting], [], setting)
     (_, _, first), (_, _, last) = bench.run(nml, bench.A, [0.0, bench.T])
     assert last / first >= 0.88

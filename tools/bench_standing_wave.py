@@ -24,13 +24,12 @@ import math
 import time
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from pywrap import sph
 
-# the decay benchmark's settings (its 'shipped' physics is the default here)
+# the decay benchmark's settings (its 'shipped' physics is the default here, --setting)
 _SPEC = importlib.util.spec_from_file_location(
     "bench_wave_decay", Path(__file__).with_name("bench_wave_decay.py"))
 assert _SPEC is not None and _SPEC.loader is not None
@@ -58,18 +57,17 @@ def energies(x: np.ndarray, z: np.ndarray, u: np.ndarray, w: np.ndarray, m: np.n
     return float(0.5 * np.sum(m * (u * u + w * w))), float(0.5 * c * c * norm)
 
 
-def namelist(dx: float, h_ratio: float, overrides: list[str] | dict[str, Any]) -> dict:
-    """The tank's namelist with the decay benchmark's 'shipped' physics, then `overrides`
-    ("group.key=value" strings or a {"group.key": value} dict)."""
+def namelist(dx: float, h_ratio: float, overrides: list[str], setting: str = "shipped"
+             ) -> dict:
+    """The tank's namelist with one of the decay benchmark's settings, then `overrides`
+    ("group.key=value")."""
     base = {"domain.xmax": L, "domain.dx": dx, "domain.h": h_ratio * dx, "domain.zmax": 0.4,
             "domain.zmin": -0.05, "geometry.fluid_x1": [L], "geometry.fluid_z1": [D],
             "geometry.still_water_level": D, "physics.viscosity": "combined"}
     base.update({f"{group}.{key}": value
-                 for group, keys in decay_bench.SETTINGS["shipped"].items()
+                 for group, keys in decay_bench.SETTINGS[setting].items()
                  for key, value in keys.items()})
-    extra = overrides if isinstance(overrides, dict) else dict(
-        o.split("=", 1) for o in overrides)
-    return sph.load_namelist("still_tank", {**base, **extra})
+    return sph.load_namelist("still_tank", {**base, **dict(o.split("=", 1) for o in overrides)})
 
 
 def run(nml: dict, a: float, times: list[float]) -> Iterator[tuple[float, float, float]]:
@@ -89,14 +87,17 @@ def run(nml: dict, a: float, times: list[float]) -> Iterator[tuple[float, float,
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, default=0.02)
-    ap.add_argument("--h-ratio", type=float, default=1.3, help="h / dx")
+    ap.add_argument("--setting", default="shipped", choices=list(decay_bench.SETTINGS),
+                    help="the decay benchmark's setting to start from")
+    ap.add_argument("--h-ratio", type=float, help="h / dx (default: the setting's)")
     ap.add_argument("--periods", type=float, default=1.0)
     ap.add_argument("--amplitude", type=float, default=A,
                     help="a (m); the default 0.01 m is an Ursell number H L^2 / d^3 of 10.6")
     ap.add_argument("--set", dest="overrides", action="append", default=[],
                     metavar="GROUP.KEY=VALUE", help="change one namelist key (repeatable)")
     args = ap.parse_args()
-    nml = namelist(args.dx, args.h_ratio, args.overrides)
+    h_ratio = args.h_ratio or decay_bench.H_RATIO[args.setting]
+    nml = namelist(args.dx, h_ratio, args.overrides, args.setting)
     a = args.amplitude
     e_mode = 0.25 * nml["physics"]["rho0"] * G * a * a * L
     print(f"T = {T:.4f} s; mode energy of linear theory rho g a^2 L / 4 = {e_mode:.4f} J/m")

@@ -68,7 +68,8 @@ SETTINGS["wendland_sps"] = {
                 "density_diffusion": "none"},
     "numerics": SETTINGS["shipped"]["numerics"],
 }
-H_RATIO = {"wendland_sps": 2.0}  # h / dx of each setting; 1.3 (SPHysics Case 3) otherwise
+# h / dx of each setting: SPHysics Case 3's 1.3 but for wendland_sps
+H_RATIO = {name: 1.3 for name in SETTINGS} | {"wendland_sps": 2.0}
 
 
 def measurement(settle: float = 2.0, window: float = 1.0) -> tuple[float, float, float]:
@@ -86,7 +87,7 @@ def flume(dx: float, setting: str, settle: float = 2.0, window: float = 1.0
     t0, t1, x_end = measurement(settle, window)
     nml = {
         "domain": {"xmin": 0.0, "xmax": x_end, "zmin": -0.05, "zmax": 0.4, "dx": dx,
-                   "h": H_RATIO.get(setting, 1.3) * dx},
+                   "h": H_RATIO[setting] * dx},
         "geometry": {"bed_z": 0.0, "beach_x0": x_end - 1.0, "beach_slope": 0.1,
                      "fluid_x0": [X_PADDLE], "fluid_x1": [x_end], "fluid_z0": [0.0],
                      "fluid_z1": [D], "still_water_level": D},
