@@ -38,6 +38,29 @@ def test_density_band_stops_with_message(tmp_path) -> None:
     ds.close()
 
 
+@pytest.mark.parametrize("rho_out", ["stop", "remove"])
+def test_density_out_of_band_stops_or_removes(rho_out: str) -> None:
+    """numerics.rho_out: one fluid particle at 1400 kg/m3 and one bed particle at 1350 kg/m3
+    (rho_band 0.3: 700-1300). 'stop' ends the run at the first step naming a particle;
+    'remove' (DualSPHysics' RhopOut) takes the fluid particle out as one that left the
+    domain and leaves the wall alone (DualSPHysics checks fluid particles only)."""
+    nml = sph.load_namelist("still_tank", {"numerics.rho_out": rho_out})
+    state = sph.initial_state(nml)
+    fluid = np.flatnonzero(state.kind == 0)
+    bad = fluid[fluid.size // 2]
+    wall = np.flatnonzero(state.kind == 1)[0]
+    state.rho[bad] = 1400.0
+    state.rho[wall] = 1350.0
+    if rho_out == "stop":
+        with pytest.raises(SolverError, match="density of particle"):
+            sph.advance(state, nml, 0.002)
+        return
+    sph.advance(state, nml, 0.002)
+    assert state.kind[bad] == -1 and int(state.nremoved) == 1
+    assert int((state.kind == 0).sum()) == fluid.size - 1
+    assert state.kind[wall] == 1 and state.rho[wall] > 1300.0
+
+
 def test_particle_behind_a_repulsive_wall_is_removed() -> None:
     """A fluid particle past the wall line of a repulsive bed (psi < 0, where the Monaghan &
     Kos force no longer acts) has crossed the wall: it is removed and counted, the rest of

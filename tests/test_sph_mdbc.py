@@ -144,6 +144,29 @@ def test_wall_velocity_of_the_slip_modes(slip: str) -> None:
     assert np.array_equal(ub[f], st.u[f])
 
 
+@pytest.mark.parametrize("slip", ["no_slip", "free_slip"])
+def test_slip_mode_walls_keep_their_density_through_a_step(slip: str) -> None:
+    """mDBC2's walls keep the density their ghost nodes set, below rho0 too, through the
+    step: neither integrated nor floored (DualSPHysics' ComputeVelrhoBound and symplectic
+    corrector for BMODE_MDBC2). One symplectic step from fluid below rho0 (995 kg/m3 at the
+    bed, the field of test_floor_at_rho0): the walls end with the densities mdbc_density
+    gives for the starting state, to round-off; flooring them at rho0 in the step would
+    lift those below by up to 5 kg/m3."""
+    nml = sph.load_namelist("still_tank", {"physics.wall_density": "mdbc",
+                                           "physics.mdbc_slip": slip,
+                                           "numerics.integrator": "symplectic",
+                                           "numerics.dt_fixed": 1.0e-5})
+    st = sph.initial_state(nml)
+    f = st.kind == 0
+    st.rho[f] = 995.0 - 10.0 * st.z[f]
+    expected = _mdbc(nml, st)[0]
+    walls = ~f
+    assert np.sum(expected[walls] < RHO0 - 1.0) > 20   # walls below rho0 to keep
+    sph.advance(st, nml, 1.0e-5)
+    assert int(st.step) == 1
+    assert st.rho[walls] == pytest.approx(expected[walls], rel=1e-12)
+
+
 def test_dry_wall_particles_take_rho0() -> None:
     nml = sph.load_namelist("still_tank", {"physics.wall_density": "mdbc"})
     st = sph.initial_state(nml)

@@ -10,7 +10,8 @@
 !         15 density diffusion (0 none, 1 Molteni, 2 Fourtakas, 3 Fourtakas full),
 !         16 active wave absorption (0/1), 17 dynamic wall particles in the fluid's
 !         continuity (0/1), 18 dynamic wall density (0 continuity, 1 mDBC), 19 mDBC wall
-!         velocity (1 prescribed, 2 no-slip, 3 free-slip), 20 mDBC at the corrector (0/1)
+!         velocity (1 prescribed, 2 no-slip, 3 free-slip), 20 mDBC at the corrector (0/1),
+!         21 a fluid particle outside rho_band: 0 stops the run, 1 is removed (RhopOut)
 !   ropt: 1 h, 2 dx, 3 rho0, 4 c0, 5 gamma, 6 g, 7 alpha_visc, 8 beta_visc, 9 nu, 10 nu_wall,
 !         11 cs_sps, 12 ci_sps, 13 eps_xsph, 14 cfl, 15 dt_fixed, 16 xmin, 17 xmax, 18 zmin,
 !         19 zmax, 20 h_swl, 21 z_swl, 22 rho_band, 23 wm_stroke, 24 wm_omega, 25 wm_phase,
@@ -50,7 +51,7 @@ contains
     real(dp), intent(inout) :: x(n), z(n), u(n), w(n), rho(n), nxb(n), nzb(n)
     real(dp), intent(in) :: mass(n), dwall(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
     integer, intent(inout) :: kind(n)
-    integer, intent(in) :: iopt(20)
+    integer, intent(in) :: iopt(21)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(inout) :: t, dt_last, dt_next, work_bnd, absorb(5)
     integer, intent(inout) :: step, nremoved
@@ -71,7 +72,7 @@ contains
                             az, drho, dt_cv, fmax, xu, xw, fa_sph, cs_max, mu_max)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), u(n), w(n), rho(n), mass(n), nxb(n), nzb(n), dwall(n)
-    integer, intent(in) :: iopt(20)
+    integer, intent(in) :: iopt(21)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(out) :: ax(n), az(n), drho(n), dt_cv, fmax, xu(n), xw(n), fa_sph, &
                              cs_max, mu_max
@@ -141,7 +142,7 @@ contains
     integer, intent(in) :: n, kind(n), min_nb, ng, method
     real(dp), intent(in) :: x(n), z(n), rho(n), mass(n), xg(ng), dxg, floor_z(ng), x_lo, x_hi
     real(dp), intent(in) :: vol_width
-    integer, intent(in) :: iopt(20)
+    integer, intent(in) :: iopt(21)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(out) :: eta(ng), divr(n)
     type(sph_settings) :: s
@@ -172,7 +173,7 @@ contains
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), mass(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(20)
+    integer, intent(in) :: iopt(21)
     real(dp), intent(in) :: ropt(40)
     type(sph_settings) :: s
     type(kernel_table) :: tab
@@ -190,7 +191,7 @@ contains
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), u(n), w(n), mass(n), nxb(n), nzb(n), dwall(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(20)
+    integer, intent(in) :: iopt(21)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(out) :: ub(n), wb(n), on(n)
     type(sph_settings) :: s

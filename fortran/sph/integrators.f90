@@ -11,7 +11,8 @@
 module sph_integrators
   use pywrap_kinds, only: dp, ERR_OK, ERR_UNSTABLE, ERR_NAN, ERR_STATE, ERR_INPUT, set_error
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, INT_PC, INT_SYMPLECTIC, &
-                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE
+                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE, BC_DYNAMIC, WALL_MDBC, &
+                       SLIP_VEL0
   use sph_eos, only: tait_sound_speed
   use sph_kernels, only: kernel_table, build_kernel_table
   use sph_forces, only: rates, compute_rates
@@ -78,7 +79,7 @@ contains
     real(dp), allocatable :: axm(:), azm(:), drm(:), ax0(:), az0(:), dr0(:)
     real(dp) :: dt, eps, dtp, mu1, csn
     integer :: nloc, i
-    logical :: fluid, first_verlet, euler, fresh, walls
+    logical :: fluid, first_verlet, euler, fresh, walls, mdbc2
     type(sph_settings) :: s   ! s_in with the active-absorption state (wave_absorption.f90)
 
     ierr = ERR_OK
@@ -90,6 +91,11 @@ contains
       return
     end if
     call build_kernel_table(s%kernel, s%h, tab)
+    ! mDBC2 (the slip modes): a wall keeps the density its ghost node set, neither
+    ! integrated nor floored between corrections (DualSPHysics' ComputeVelrhoBound and
+    ! symplectic steps for BMODE_MDBC2 and BMODE_MDBC2OFF)
+    mdbc2 = s%boundary == BC_DYNAMIC .and. s%wall_density == WALL_MDBC .and. &
+            s%mdbc_slip /= SLIP_VEL0
     allocate(x0(n), z0(n), u0(n), w0(n), r0(n))
     if (s%integrator == INT_VERLET) allocate(xp(n), zp(n), up(n), wp(n), rp(n))
     if (s%integrator == INT_BEEMAN) allocate(axm(n), azm(n), drm(n), ax0(n), az0(n), dr0(n))
@@ -127,7 +133,7 @@ contains
       end if
       fresh = .false.
       ! dynamic wall particles take part in this step's density update (ndt_DBCPerform)
-      walls = mod(step + 1, s%dbc_every) == 0
+      walls = mod(step + 1, s%dbc_every) == 0 .and. .not. mdbc2
       if (.not. (dt > 1.0e-10_dp)) then
         call set_error(ierr, errmsg, ERR_UNSTABLE, 'time step '//num(dt)//' s at step '// &
                        inum(step)//', t = '//num(t))
@@ -359,6 +365,16 @@ contains
           return
         end if
         if (abs(rho(j) / s%rho0 - 1.0_dp) > s%rho_band) then
+          if (s%rho_out) then
+            ! DualSPHysics' RhopOut: the fluid particle leaves the run, the walls are free
+            if (kind(j) == KIND_FLUID) then
+              kind(j) = KIND_REMOVED
+              u(j) = 0.0_dp
+              w(j) = 0.0_dp
+              nremoved = nremoved + 1
+            end if
+            cycle
+          end if
           call set_error(ierr, errmsg, ERR_STATE, 'density of particle '//inum(j)//' = '// &
                          num(rho(j))//' kg/m3 outside rho0*(1 +- '//num(s%rho_band)// &
                          ') at step '//inum(step)//', t = '//num(t)//' s')
@@ -375,8 +391,8 @@ contains
     end subroutine finish_step
 
     ! Density of a dynamic wall particle after an update: floored at rho0 as SPHysics'
-    ! step routines (Hughes & Graham 2009), unless dbc_floor is off (with mDBC its rate is
-    ! zero: the density set at the last evaluation).
+    ! step routines (Hughes & Graham 2009), unless dbc_floor is off (mDBC2's walls are not
+    ! updated: walls is false).
     pure function wall_rho(r) result(v)
       real(dp), intent(in) :: r
       real(dp) :: v

@@ -81,6 +81,9 @@ module sph_types
     real(dp) :: h_swl = 0.18_dp         ! still-water depth (repulsive eps(z))
     real(dp) :: z_swl = 0.18_dp         ! still-water level, z from the floor
     real(dp) :: rho_band = 0.3_dp       ! allowed |rho/rho0 - 1|
+    ! a fluid particle outside rho_band stops the run (false) or is removed (DualSPHysics'
+    ! RhopOut; the walls are then not checked)
+    logical :: rho_out = .false.
     integer :: wm_kind = WM_NONE
     real(dp) :: wm_stroke = 0.0_dp      ! full stroke at z_swl
     real(dp) :: wm_omega = 0.0_dp
@@ -144,6 +147,7 @@ contains
     s%h_swl = ropt(ROPT_H_SWL)
     s%z_swl = ropt(ROPT_Z_SWL)
     s%rho_band = ropt(ROPT_RHO_BAND)
+    s%rho_out = iopt(IOPT_RHO_OUT) /= 0
     s%wm_stroke = ropt(ROPT_WM_STROKE)
     s%wm_omega = ropt(ROPT_WM_OMEGA)
     s%wm_phase = ropt(ROPT_WM_PHASE)

@@ -29,6 +29,7 @@ VISCOSITIES = ("artificial", "laminar", "laminar_sps", "combined")
 ETA_METHODS = ("top", "kernel", "volume")
 DENSITY_DIFFUSIONS = ("none", "molteni", "fourtakas", "fourtakas_full")  # code = index
 ABSORPTIONS = ("none", "awas")
+RHO_OUTS = ("stop", "remove")  # code = index
 
 F = "float"
 LENGTH = 1.0e4  # m: the largest coordinate of a tank (sane bound, far beyond any flume)
@@ -156,8 +157,13 @@ SPH_SCHEMA: Schema = {
                                 "pairs within (support + skin) h are listed and the list is "
                                 "reused until a particle has moved skin h / 2 (0: a fresh "
                                 "cell search every evaluation)", "", lo=0.0, hi=2.0),
-        "rho_band": Param(F, 0.3, "allowed |rho/rho0 - 1| before the run stops", "", lo=0.0,
+        "rho_band": Param(F, 0.3, "allowed |rho/rho0 - 1| before the run stops (or, with "
+                          "rho_out = 'remove', the fluid particle is removed)", "", lo=0.0,
                           hi=1.0, lo_open=True),
+        "rho_out": Param("str", "stop", "a particle whose density leaves rho_band: 'stop' "
+                         "the run; 'remove' the fluid particle, as one that left the domain, "
+                         "and check no wall particle (DualSPHysics' RhopOut)",
+                         choices=RHO_OUTS),
         "max_steps": Param("int", 2_000_000, "step limit per output interval", lo=1,
                            hi=1_000_000_000),
     },

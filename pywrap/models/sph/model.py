@@ -54,6 +54,7 @@ from .config import (
     INTEGRATORS,
     KERNELS,
     MDBC_SLIPS,
+    RHO_OUTS,
     SEARCHES,
     SPH_SCHEMA,
     VISCOSITIES,
@@ -218,6 +219,7 @@ def _pack_options(nml: dict[str, dict[str, Any]]) -> tuple[np.ndarray, np.ndarra
         "dbc_floor": int(ph["dbc_floor"]),
         "dd_kind": DENSITY_DIFFUSIONS.index(ph["density_diffusion"]),
         "wm_absorb": int(wm["absorption"] != "none"),
+        "rho_out": RHO_OUTS.index(nu["rho_out"]),
     }
     c0 = ph["coef"] * math.sqrt(ph["g"] * ph["h_swl"])
     margin = 2.0 * d["dx"]
