@@ -8,14 +8,18 @@ alpha = 0.1, symplectic, no density filter, to t sqrt(g/H) = 7. The model pressu
 probe is the Shepard (cubic-spline) average of the fluid particles' pressure around the
 point dx in front of the wall.
 
-Measured (this commit), p / (rho g H): the acoustic noise (standard deviation of the record
-about its running mean over Delta t* = 0.25, 3.2 < t* < 5.5) is 0.29 without diffusion, 0.10
-with SPHysics' Shepard filter every 30 steps, 0.07 with 'fourtakas_full'; the quasi-static
-wall pressure (mean over 3.2 < t* < 5.5) is 0.13, 0.26 and 0.47 against the experiment's 0.54
-(the noise and the negative-pressure spikes without diffusion pull the mean down). The
-impact itself comes later than in the experiment at this resolution (t* = 2.8 against 2.5),
-so the early rise is not compared. Criteria: noise below 0.1 and below half the value without
-diffusion; quasi-static pressure within 20 % of the experiment.
+Measured, p / (rho g H): the acoustic noise (standard deviation of the record about its
+running mean over Delta t* = 0.25, 3.2 < t* < 5.5) is 0.33 without diffusion, 0.067 with
+'fourtakas_walls' (ours: the wall pairs in the sum) and with 'fourtakas_full' (DualSPHysics'
+DensityDT = 3, fluid pairs only), 0.099 with 'fourtakas' (DensityDT = 2, no diffusion for
+the fluid within a kernel support of a wall); the quasi-static wall pressure (mean over
+3.2 < t* < 5.5) is -0.01, 0.49, 0.23 and 0.14 against the experiment's 0.54 (the noise and
+the negative-pressure spikes without diffusion pull the mean down; without the wall pairs
+the fluid beside the wall, whose sum is one-sided, drifts low). The impact itself comes
+later than in the experiment at this resolution (t* = 2.8 against 2.5), so the early rise
+is not compared. Criteria: noise below 0.1 and below half the value without diffusion with
+both Fourtakas forms that reach the wall's fluid; the quasi-static pressure within 20 % of
+the experiment with the wall pairs, and below 0.6 of it without them.
 """
 
 from __future__ import annotations
@@ -76,13 +80,15 @@ def test_wall_pressure_without_acoustic_spikes() -> None:
     sel = (ref[:, 0] > WINDOW[0]) & (ref[:, 0] < WINDOW[1])
     p_exp = float(np.mean(ref[sel, 1]))
     out = {}
-    for dd in ("none", "fourtakas_full"):
+    for dd in ("none", "fourtakas_full", "fourtakas_walls"):
         ds = sph.run(case(dd), progress=False)
         assert ds.attrs["run_status"] == "completed"
         out[dd] = noise_and_mean(*probe_pressure(ds))
         print(f"{dd}: noise {out[dd][0]:.3f}, quasi-static p* {out[dd][1]:.3f} "
               f"(experiment {p_exp:.3f})")
-    noise, mean = out["fourtakas_full"]
-    assert noise < 0.1
-    assert noise < 0.5 * out["none"][0]
-    assert mean == pytest.approx(p_exp, rel=0.2)
+    for dd in ("fourtakas_full", "fourtakas_walls"):
+        assert out[dd][0] < 0.1
+        assert out[dd][0] < 0.5 * out["none"][0]
+    # the quasi-static pressure needs the wall pairs in the diffusion's sum
+    assert out["fourtakas_walls"][1] == pytest.approx(p_exp, rel=0.2)
+    assert out["fourtakas_full"][1] < 0.6 * p_exp

@@ -10,12 +10,14 @@
    free surface, where the truncated support makes Molteni's D_a pull the surface particles
    towards the deeper ones' density) and below the Tait law's curvature over the depth
    anywhere (6 %: only the linear part of the hydrostatic difference is removed exactly).
-3. cases/still_tank for 4 s without the density filter: at rest with the diffusion on, no
-   diffusion-driven drift. Measured (this commit): surface level change -0.12 mm without
-   diffusion, +4.1 mm with Molteni's term, +0.35 mm with 'fourtakas', -0.08 mm with
-   'fourtakas_full'; max speed at 4 s 3.7, 5.8, 5.3, 3.9 mm/s. Criteria: |level change| below
-   1 mm (dx/20) and max speed below 1 % of sqrt(g d) (issue 3's still-tank bound) with the
-   Fourtakas forms; Molteni's drift above 2 mm shows the test sees the defect it guards.
+3. Which particles receive it (DualSPHysics v5.4's pairs and receivers, docs/numerics_sph.md).
+4. cases/still_tank for 4 s without the density filter: at rest with the diffusion on, no
+   diffusion-driven drift. Measured: surface level change -0.05 mm without diffusion,
+   +4.24 mm with Molteni's term (DBC: not beside the walls), +0.16 mm with 'fourtakas',
+   +0.42 mm with 'fourtakas_full', +0.08 mm with 'fourtakas_walls'; max speed at 4 s 0.5,
+   6.3, 0.4, 0.7, 0.5 mm/s. Criteria: |level change| below 1 mm (dx/20) and max speed below
+   1 % of sqrt(g d) (issue 3's still-tank bound) with the Fourtakas forms; Molteni's drift
+   above 2 mm shows the test sees the defect it guards.
 """
 
 from __future__ import annotations
@@ -63,6 +65,56 @@ def test_molteni_pair_term_by_hand() -> None:
     assert np.max(np.abs(drho[far])) < 1e-9 * abs(expected_a)
 
 
+def _near_bed_rates(dd: str, wall_density: str = "continuity"):
+    """Rates of the still tank's hydrostatic lattice at rest with one fluid particle of the
+    lowest row (a wall particle within its support) 5 kg/m3 denser (the hydrostatic
+    difference between rows is 0.7 kg/m3)."""
+    nml = sph.load_namelist("still_tank", {"physics.density_diffusion": dd,
+                                           "physics.wall_density": wall_density})
+    st = sph.initial_state(nml)
+    f = st.kind == 0
+    a = int(np.argmin(np.where(f, np.hypot(st.x - 0.3, st.z), np.inf)))
+    st.rho[a] += 5.0
+    iopt, ropt = sph._pack_options(nml)
+    ax, az, drho, *_ = sph._api().evaluate_rates(st.x, st.z, st.u, st.w, st.rho, st.mass,
+                                                 st.kind, st.nx, st.nz, st.depth, iopt,
+                                                 ropt)
+    h = nml["domain"]["h"]
+    walls = np.flatnonzero(st.kind != 0)
+    r_wall = np.min(np.hypot(st.x[:, None] - st.x[walls], st.z[:, None] - st.z[walls]), axis=1)
+    return f, f & (r_wall < 2.0 * h), a, drho
+
+
+def test_which_fluid_particles_get_the_diffusion() -> None:
+    """DualSPHysics v5.4 (JSphCpu::InteractionForcesFluid): DensityDT = 2 ('fourtakas') is
+    applied to the inner fluid only, a fluid particle with a boundary particle within its
+    support getting none; DensityDT = 3 ('fourtakas_full') to every fluid particle, over
+    fluid pairs; DensityDT = 1 ('molteni') as 2 with DBC, to every fluid particle and with
+    the wall pairs in its sum with mDBC. Rates of the lattice at rest, one particle of the
+    lowest row 5 kg/m3 denser, against the rates without diffusion."""
+    f, near, a, d_none = _near_bed_rates("none")
+    inner = f & ~near
+    assert near[a] and near.sum() > 20 and inner.sum() > 100
+    _, _, _, d_dd2 = _near_bed_rates("fourtakas")
+    _, _, _, d_full = _near_bed_rates("fourtakas_full")
+    _, _, _, d_walls = _near_bed_rates("fourtakas_walls")
+    _, _, _, d_mol = _near_bed_rates("molteni")
+    _, _, _, d_mol_mdbc = _near_bed_rates("molteni", "mdbc")
+    _, _, _, d_none_mdbc = _near_bed_rates("none", "mdbc")
+    scale = abs(d_full[a] - d_none[a])
+    assert scale > 10.0   # the perturbed particle's own diffusion, kg/m3/s
+    # the near-wall fluid gets none with DDT2 and Molteni + DBC, its fluid sum with DDT2Full
+    assert np.array_equal(d_dd2[near], d_none[near])
+    assert np.array_equal(d_mol[near], d_none[near])
+    assert d_full[a] - d_none[a] == pytest.approx(-scale)   # the denser particle loses
+    # the inner fluid gets the same fluid-pair sum from all the Fourtakas forms
+    assert d_dd2[inner] == pytest.approx(d_full[inner], abs=1e-9 * scale)
+    assert np.any(np.abs(d_dd2[inner] - d_none[inner]) > 0.01 * scale)
+    # with the wall pairs in the sum (the walls less dense than rho_a) the particle loses more
+    assert d_walls[a] - d_none[a] < -1.01 * scale
+    assert d_mol_mdbc[a] - d_none_mdbc[a] < -0.5 * scale
+
+
 def test_fourtakas_keeps_hydrostatic_state() -> None:
     nml, st, _, d_molteni = _lattice_rates("molteni", False)
     # fluid away from the side walls, whose particles above the water stay at rho0 (not the
@@ -76,7 +128,7 @@ def test_fourtakas_keeps_hydrostatic_state() -> None:
     # hydrostatic difference is removed exactly, its second-order part only where x ~ 0
     ph = nml["physics"]
     curvature = (1.0 - 1.0 / ph["gamma"]) * ph["gamma"] * G * D / sph.sound_speed(nml) ** 2
-    for dd in ("fourtakas", "fourtakas_full"):
+    for dd in ("fourtakas", "fourtakas_full", "fourtakas_walls"):
         _, _, _, d_f = _lattice_rates(dd, False)
         top = np.max(np.abs(d_f[surface])) / scale
         worst = np.max(np.abs(d_f[f])) / np.max(np.abs(d_molteni[f]))
@@ -89,7 +141,7 @@ def test_fourtakas_keeps_hydrostatic_state() -> None:
 @pytest.fixture(scope="module")
 def still_runs():  # four 4 s runs: about a minute
     out = {}
-    for dd in ("none", "molteni", "fourtakas", "fourtakas_full"):
+    for dd in ("none", "molteni", "fourtakas", "fourtakas_full", "fourtakas_walls"):
         out[dd] = sph.run("still_tank", overrides={"physics.density_diffusion": dd,
                                                    "numerics.filter_every": 0},
                           t_end=4.0, progress=False)

@@ -13,7 +13,7 @@ theory over the same window (the paddle's own signal, ramp included, propagated 
 exact dispersion relation: what the window's front transient alone accounts for), the mean
 level over the window (mean of eta at the gauges) and the wall time. Settings: 'shipped' =
 plane_beach's SPH physics; 'delta' = Fourtakas et al. (2019) density diffusion with wall
-neighbours (fourtakas_full, delta = 0.1), alpha = 0.01, no density filter, no SPS; 'mdbc' =
+neighbours (fourtakas_walls, delta = 0.1), alpha = 0.01, no density filter, no SPS; 'mdbc' =
 'shipped' with the wall densities of mDBC (English et al. 2022, physics.wall_density);
 'wendland_sps' = SPHysics' Wendland kernel at h = 2.0 dx with its laminar + SPS viscosity
 (i_visc 3, nu = 1e-6 m2/s: no artificial viscosity), the Shepard filter of 'shipped';
@@ -59,7 +59,7 @@ SETTINGS: dict[str, dict[str, dict[str, Any]]] = {
     },
     "delta": {
         "physics": {"alpha_visc": 0.01, "sps": False, "eps_xsph": 0.5,
-                    "density_diffusion": "fourtakas_full", "delta": 0.1},
+                    "density_diffusion": "fourtakas_walls", "delta": 0.1},
         "numerics": {"integrator": "predictor_corrector", "filter_every": 0},
     },
 }

@@ -71,9 +71,11 @@ module sph_forces
   end type rates
 
   ! accumulated quantities per particle
+  ! QDD: the density diffusion; QNW: the dynamic wall neighbours (density_diffusion.f90)
   integer, parameter :: QAX = 1, QAZ = 2, QDR = 3, QXU = 4, QXW = 5, QBX = 6, QBZ = 7, &
-                        QUX = 8, QUZ = 9, QWX = 10, QWZ = 11, QCR = 12, QFR = 13, QMU = 14, &
-                        NQ = 14   ! QMU, a maximum, last: the others are sums
+                        QUX = 8, QUZ = 9, QWX = 10, QWZ = 11, QCR = 12, QFR = 13, QDD = 14, &
+                        QNW = 15, QMU = 16, &
+                        NQ = 16   ! QMU, a maximum, last: the others are sums
   ! thread shares are whole blocks of sorted particles
   integer, parameter :: BLOCK = 64
 
@@ -137,7 +139,8 @@ contains
     h = s%h
     eta2 = 0.01_dp * h * h
     delta_sps = sps_width(s%dx)
-    ddp = make_diffusion_params(s%dd_kind, s%dd_delta, h, s%c0, s%rho0, s%g, s%b_tait, s%gamma)
+    ddp = make_diffusion_params(s%dd_kind, s%dd_delta, h, s%c0, s%rho0, s%g, s%b_tait, &
+                                s%gamma, dynamic, mdbc)
     stride = rt%cl%stride
     pbnd = 0.0_dp
     dtcv = huge(1.0_dp)
@@ -219,6 +222,9 @@ contains
       ! repulsive walls carry no density; dynamic ones do (Crespo et al. 2007), by their
       ! continuity, between mDBC's corrections too (vel0), or only from their ghost nodes
       rt%drho(i) = merge(q(QDR), 0.0_dp, rt%fl(sa) /= 0.0_dp .or. wall_rate)
+      ! delta-SPH (fluid only: the wall terms carry fl), unless the form takes the inner
+      ! fluid only and a wall particle is within the support
+      if (.not. (ddp%inner .and. q(QNW) > 0.5_dp)) rt%drho(i) = rt%drho(i) + q(QDD)
       if (rt%fl(sa) == 0.0_dp) then
         rt%ax(i) = 0.0_dp; rt%az(i) = 0.0_dp; rt%xu(i) = 0.0_dp; rt%xw(i) = 0.0_dp
         rt%txx(i) = 0.0_dp; rt%txz(i) = 0.0_dp; rt%tzz(i) = 0.0_dp
@@ -458,7 +464,7 @@ contains
                 drx, drz, r2, ts, wk, fk, dvx, dvz, vr, mu, rsum, pia, pij, fx, fz, fxa, fza, &
                 fxb, fzb, nuab, xk, gx, gz, vb, sum_ax, sum_az, sum_dr, sum_xu, sum_xw, &
                 sum_bx, sum_bz, sum_ux, sum_uz, sum_wx, sum_wz, sum_mu, mb, dfk, &
-                sum_cr, sum_fr, tca, fab, iwr, xfb, vmx, uva, wva, dtx, dtz
+                sum_cr, sum_fr, tca, fab, iwr, xfb, vmx, uva, wva, dtx, dtz, sum_dd, sum_nw
     integer :: near, ff, side
     r2max = tab%r2max
     iwr = tab%inv_wref
@@ -514,7 +520,8 @@ contains
       end do
       sum_ax = 0.0_dp; sum_az = 0.0_dp; sum_dr = 0.0_dp; sum_xu = 0.0_dp; sum_xw = 0.0_dp
       sum_bx = 0.0_dp; sum_bz = 0.0_dp; sum_ux = 0.0_dp; sum_uz = 0.0_dp; sum_wx = 0.0_dp
-      sum_wz = 0.0_dp; sum_mu = 0.0_dp; sum_cr = 0.0_dp; sum_fr = 0.0_dp
+      sum_wz = 0.0_dp; sum_mu = 0.0_dp; sum_cr = 0.0_dp; sum_fr = 0.0_dp; sum_dd = 0.0_dp
+      sum_nw = 0.0_dp
       ! fluid-fluid pairs: the general loop below with fl_a = fl_b = 1, w_b = m_b
       do j = 1, m
         sb = nb(j)
@@ -534,8 +541,8 @@ contains
         sum_dr = sum_dr + mb * fk * vr
         acc(QDR, sb) = acc(QDR, sb) + ma * fk * vr
         if (ddp%kind /= DD_NONE) then   ! delta-SPH (density_diffusion.f90)
-          sum_dr = sum_dr + density_diffusion_rate(ddp, ra, rs(sb), drz, fk, mb)
-          acc(QDR, sb) = acc(QDR, sb) + density_diffusion_rate(ddp, rs(sb), ra, -drz, fk, ma)
+          sum_dd = sum_dd + density_diffusion_rate(ddp, ra, rs(sb), drz, fk, mb)
+          acc(QDD, sb) = acc(QDD, sb) + density_diffusion_rate(ddp, rs(sb), ra, -drz, fk, ma)
         end if
         ! (eqs. 14-15)
         mu = h * vr / (r2 + eta2)
@@ -652,9 +659,13 @@ contains
         sum_dr = sum_dr + (1.0_dp - fla + fla * cwall) * wm(sb) * fk * vr
         acc(QDR, sb) = acc(QDR, sb) + (1.0_dp - fl(sb) + fl(sb) * cwall) * wma * fk * vr
         if (ddp%walls) then   ! delta-SPH with wall neighbours, fluid partner only
-          sum_dr = sum_dr + fla * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
-          acc(QDR, sb) = acc(QDR, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
+          sum_dd = sum_dd + fla * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
+          acc(QDD, sb) = acc(QDD, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
                                                                         -drz, fk, wma)
+        end if
+        if (ddp%inner) then   ! the fluid partner has a wall neighbour
+          sum_nw = sum_nw + fla * (1.0_dp - fl(sb))
+          acc(QNW, sb) = acc(QNW, sb) + fl(sb) * (1.0_dp - fla)
         end if
         ! (eqs. 14-15) Monaghan artificial viscosity, for approaching pairs only, times
         ! vbf (DualSPHysics' ViscoBoundFactor; 1 in SPHysics)
@@ -759,6 +770,8 @@ contains
       acc(QMU, sa) = max(acc(QMU, sa), sum_mu)
       acc(QCR, sa) = acc(QCR, sa) + sum_cr
       acc(QFR, sa) = acc(QFR, sa) + sum_fr
+      acc(QDD, sa) = acc(QDD, sa) + sum_dd
+      acc(QNW, sa) = acc(QNW, sa) + sum_nw
     end do
     vmax = vmx
   end subroutine pair_block

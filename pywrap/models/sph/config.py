@@ -27,7 +27,8 @@ FILTERS = ("shepard", "mls", "shepard_hydrostatic", "mls_hydrostatic")
 # SPHysics' i_visc 1-3 (exclusive), then ours: alpha_visc, nu (eq. 11) and SPS added
 VISCOSITIES = ("artificial", "laminar", "laminar_sps", "combined")
 ETA_METHODS = ("top", "kernel", "volume")
-DENSITY_DIFFUSIONS = ("none", "molteni", "fourtakas", "fourtakas_full")  # code = index
+DENSITY_DIFFUSIONS = ("none", "molteni", "fourtakas", "fourtakas_full",
+                      "fourtakas_walls")  # code = index
 ABSORPTIONS = ("none", "awas")
 RHO_OUTS = ("stop", "remove")  # code = index
 
@@ -131,9 +132,11 @@ SPH_SCHEMA: Schema = {
                                     "the cubic and Gaussian kernels, as SPHysics"),
         "dbc_floor": Param("bool", True, "dynamic wall particles' density floored at rho0 in "
                            "the step, as SPHysics (not with Verlet, as SPHysics)"),
-        "density_diffusion": Param("str", "none", "delta-SPH term of the continuity equation: "
-                                   "Molteni & Colagrossi 2009, Fourtakas et al. 2019 (fluid "
-                                   "neighbours; _full: wall neighbours too)",
+        "density_diffusion": Param("str", "none", "delta-SPH term of the continuity equation "
+                                   "(DualSPHysics' DensityDT 1-3): Molteni & Colagrossi 2009; "
+                                   "Fourtakas et al. 2019 over fluid neighbours, for the fluid "
+                                   "clear of walls (fourtakas) or all of it (_full); _walls "
+                                   "(ours): wall neighbours too",
                                    choices=DENSITY_DIFFUSIONS),
         "delta": Param(F, 0.1, "density diffusion coefficient delta", "", lo=0.0, hi=1.0),
     },
