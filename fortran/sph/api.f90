@@ -7,7 +7,8 @@
 !         4 MLS of the hydrostatic departure), 10 viscosity (1 artificial, 2 laminar,
 !         3 laminar + SPS, 4 combined), 11 tensile correction (0/1), 12 XSPH with dynamic
 !         wall particles (0/1), 13 dbc_every, 14 dynamic wall density floor (0/1),
-!         15 density diffusion (0 none, 1 Molteni, 2 Fourtakas, 3 Fourtakas full),
+!         15 density diffusion (0 none, 1 Molteni, 2 Fourtakas, 3 Fourtakas full,
+!         4 Fourtakas with the wall pairs),
 !         16 active wave absorption (0/1), 17 dynamic wall particles in the fluid's
 !         continuity (0/1), 18 dynamic wall density (0 continuity, 1 mDBC), 19 mDBC wall
 !         velocity (1 prescribed, 2 no-slip, 3 free-slip), 20 mDBC at the corrector (0/1),

@@ -9,7 +9,7 @@ module sph_boundaries
   use sph_types, only: KIND_REMOVED, KIND_FLUID
   implicit none
   private
-  public :: repulsive_force, remove_escaped
+  public :: repulsive_force, remove_escaped, remove_particle
 
   real(dp), parameter :: pi = 3.14159265358979323846_dp
 
@@ -88,12 +88,20 @@ contains
       if (kind(i) /= KIND_FLUID) cycle
       if (x(i) < xmin .or. x(i) > xmax .or. z(i) < zmin .or. z(i) > zmax .or. &
           crossed(i) /= 0) then
-        kind(i) = KIND_REMOVED
-        u(i) = 0.0_dp
-        w(i) = 0.0_dp
-        nremoved = nremoved + 1
+        call remove_particle(i, kind, u, w, nremoved)
       end if
     end do
   end subroutine remove_escaped
+
+  ! Take particle i out of the run (at rest, counted in nremoved).
+  subroutine remove_particle(i, kind, u, w, nremoved)
+    integer, intent(in) :: i
+    integer, intent(inout) :: kind(:), nremoved
+    real(dp), intent(inout) :: u(:), w(:)
+    kind(i) = KIND_REMOVED
+    u(i) = 0.0_dp
+    w(i) = 0.0_dp
+    nremoved = nremoved + 1
+  end subroutine remove_particle
 
 end module sph_boundaries

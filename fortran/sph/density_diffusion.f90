@@ -56,7 +56,8 @@ contains
     p%coef = 2.0_dp * delta * h * c0
     p%rho0 = rho0
     p%gz = 0.0_dp
-    if (kind >= DD_FOURTAKAS) p%gz = rho0 * g / b_tait
+    if (kind == DD_FOURTAKAS .or. kind == DD_FOURTAKAS_FULL .or. kind == DD_FOURTAKAS_WALLS) &
+      p%gz = rho0 * g / b_tait
     p%inv_gamma = 1.0_dp / gamma
   end function make_diffusion_params
 

@@ -20,11 +20,11 @@
 module sph_forces
   use pywrap_kinds, only: dp
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, BC_DYNAMIC, &
-                       BC_REPULSIVE, SEARCH_ALL_PAIRS, WALL_MDBC, SLIP_VEL0
+                       BC_REPULSIVE, SEARCH_ALL_PAIRS, uses_mdbc, uses_mdbc2
   use sph_mdbc, only: mdbc_densities
   use sph_kernels, only: kernel_table, kernel_support
   use sph_eos, only: tait_state
-  use sph_neighbours, only: cell_list, build_cell_list
+  use sph_neighbours, only: cell_list, build_cell_list, row_range
   use sph_sps, only: sps_stress, sps_width
   use sph_boundaries, only: repulsive_force
   use sph_density_diffusion, only: diffusion_params, make_diffusion_params, &
@@ -59,6 +59,9 @@ module sph_forces
     real(dp), allocatable :: xs(:), zs(:), us(:), ws(:), rs(:), ms(:), pr2(:), cs(:), &
                              fl(:), wm(:), nxs(:), nzs(:), sxx(:), sxz(:), szz(:), ir(:), &
                              kp(:), tc(:), uvs(:), wvs(:)
+    ! density diffusion's factor per slot: 0 for a fluid particle that its form leaves out
+    ! (the inner-fluid forms: a dynamic wall particle within its support), else 1
+    real(dp), allocatable :: df(:)
     real(dp), allocatable :: acc(:, :, :)   ! per-thread pair sums (quantity, slot, thread)
     ! Verlet list: partners of sorted slot sa in vlist(vstart(sa):vstart(sa + 1) - 1);
     ! positions and kinds when it was made; thread shares (slots lo..hi, partners up to reach)
@@ -71,11 +74,9 @@ module sph_forces
   end type rates
 
   ! accumulated quantities per particle
-  ! QDD: the density diffusion; QNW: the dynamic wall neighbours (density_diffusion.f90)
   integer, parameter :: QAX = 1, QAZ = 2, QDR = 3, QXU = 4, QXW = 5, QBX = 6, QBZ = 7, &
-                        QUX = 8, QUZ = 9, QWX = 10, QWZ = 11, QCR = 12, QFR = 13, QDD = 14, &
-                        QNW = 15, QMU = 16, &
-                        NQ = 16   ! QMU, a maximum, last: the others are sums
+                        QUX = 8, QUZ = 9, QWX = 10, QWZ = 11, QCR = 12, QFR = 13, QMU = 14, &
+                        NQ = 14   ! QMU, a maximum, last: the others are sums
   ! thread shares are whole blocks of sorted particles
   integer, parameter :: BLOCK = 64
 
@@ -124,14 +125,14 @@ contains
     na = rt%cl%nact
     repulsive = s%boundary == BC_REPULSIVE
     dynamic = s%boundary == BC_DYNAMIC
-    mdbc = dynamic .and. s%wall_density == WALL_MDBC
+    mdbc = uses_mdbc(s)
     correct = mdbc
     if (mdbc .and. present(corrector)) correct = s%mdbc_corrector .or. .not. corrector
     if (correct) call mdbc_densities(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, s, &
                                      tab, rt%cl, rt%ub, rt%wb, rt%won)
     ! the walls' viscous velocities and switches of the slip modes from their ghost nodes
     ! (the last correction)
-    ghost_vel = mdbc .and. s%mdbc_slip /= SLIP_VEL0
+    ghost_vel = uses_mdbc2(s)
     ! dynamic walls' density rate: their continuity (DBC; mDBC with vel0), else zero
     wall_rate = dynamic .and. .not. ghost_vel
     sps = s%sps
@@ -185,10 +186,21 @@ contains
       rt%tc(sa) = ftens * merge(0.01_dp * rt%pr2(sa), 0.2_dp * abs(rt%pr2(sa)), &
                                 rt%pr2(sa) > 0.0_dp)
       rt%sxx(sa) = rt%txx(i); rt%sxz(sa) = rt%txz(i); rt%szz(sa) = rt%tzz(i)
+      rt%df(sa) = 1.0_dp
     end do
     !$omp end do nowait
     rt%acc(:, rt%lo(tid):rt%reach(tid), tid) = 0.0_dp
     !$omp barrier
+    if (ddp%inner) then
+      ! the inner-fluid forms of delta-SPH (DualSPHysics' DDT2, DDT1 with DBC): none for a
+      ! fluid particle with a dynamic wall particle within its support
+      !$omp do schedule(static)
+      do sa = 1, na
+        if (rt%fl(sa) == 0.0_dp) cycle
+        if (wall_within_support(rt, sa, tab%r2max)) rt%df(sa) = 0.0_dp
+      end do
+      !$omp end do
+    end if
     ! static shares, about those of the gather above: each thread works mostly on the
     ! particles it gathered itself, in a slab of the flume (cells numbered z fastest);
     ! measured faster than dynamic blocks, whose data keeps moving between the cores' caches
@@ -198,7 +210,8 @@ contains
                       rt%pr2, rt%cs, rt%fl, rt%kp, rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, &
                       rt%tc, repulsive, sps, viscous, s%lo_shao, h, s%alpha_visc, &
                       s%beta_visc, eta2, s%nu, s%nu_wall, s%visco_bound, s%dx, s%c0, s%g, &
-                      s%h_swl, xwall, cwall, tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp)
+                      s%h_swl, xwall, cwall, tab, rt%maxc, rt%acc(:, 1:na, tid), vmx, ddp, &
+                      rt%df)
     !$omp barrier
     ! removed particles have no rates
     !$omp do schedule(static)
@@ -222,9 +235,6 @@ contains
       ! repulsive walls carry no density; dynamic ones do (Crespo et al. 2007), by their
       ! continuity, between mDBC's corrections too (vel0), or only from their ghost nodes
       rt%drho(i) = merge(q(QDR), 0.0_dp, rt%fl(sa) /= 0.0_dp .or. wall_rate)
-      ! delta-SPH (fluid only: the wall terms carry fl), unless the form takes the inner
-      ! fluid only and a wall particle is within the support
-      if (.not. (ddp%inner .and. q(QNW) > 0.5_dp)) rt%drho(i) = rt%drho(i) + q(QDD)
       if (rt%fl(sa) == 0.0_dp) then
         rt%ax(i) = 0.0_dp; rt%az(i) = 0.0_dp; rt%xu(i) = 0.0_dp; rt%xw(i) = 0.0_dp
         rt%txx(i) = 0.0_dp; rt%txz(i) = 0.0_dp; rt%tzz(i) = 0.0_dp
@@ -280,14 +290,14 @@ contains
       deallocate(rt%ub, rt%wb, rt%won, rt%uvs, rt%wvs)
       deallocate(rt%crossed, rt%ax, rt%az, rt%drho, rt%xu, rt%xw, rt%txx, rt%txz, rt%tzz, &
                  rt%xs, rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%pr2, rt%cs, rt%fl, rt%wm, &
-                 rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%ir, rt%kp, rt%tc, rt%acc)
+                 rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%ir, rt%kp, rt%tc, rt%df, rt%acc)
     end if
     allocate(rt%ub(n), rt%wb(n), rt%won(n), rt%uvs(n), rt%wvs(n))
     rt%ub = 0.0_dp; rt%wb = 0.0_dp; rt%won = 1.0_dp
     allocate(rt%crossed(n), rt%ax(n), rt%az(n), rt%drho(n), rt%xu(n), rt%xw(n), rt%txx(n), &
              rt%txz(n), rt%tzz(n), rt%xs(n), rt%zs(n), rt%us(n), rt%ws(n), rt%rs(n), rt%ms(n), &
              rt%pr2(n), rt%cs(n), rt%fl(n), rt%wm(n), rt%nxs(n), rt%nzs(n), rt%sxx(n), &
-             rt%sxz(n), rt%szz(n), rt%ir(n), rt%kp(n), rt%tc(n), rt%acc(NQ, n, nt))
+             rt%sxz(n), rt%szz(n), rt%ir(n), rt%kp(n), rt%tc(n), rt%df(n), rt%acc(NQ, n, nt))
     allocate(rt%vstart(n + 1), rt%vsplit(n), rt%vlist(max(1, 16 * n)), rt%kb(n), rt%lo(nt), rt%hi(nt), &
              rt%reach(nt), rt%xb(n), rt%zb(n))
     rt%txx = 0.0_dp; rt%txz = 0.0_dp; rt%tzz = 0.0_dp
@@ -445,7 +455,7 @@ contains
                         vsplit, vlist, xs, zs, us, ws, uvs, wvs, rs, ms, wm, &
                         ir, pr2, cs, fl, kp, nxs, nzs, txx, txz, tzz, tc, repulsive, sps, &
                         viscous, lo_shao, h, alpha, beta, eta2, nu, nu_wall, vbf, dx, c0, g, &
-                        h_swl, xwall, cwall, tab, maxc, acc, vmax, ddp)
+                        h_swl, xwall, cwall, tab, maxc, acc, vmax, ddp, df)
     integer, intent(in) :: lo, hi, na, nstart, start(0:nstart - 1), cell(na), stride, maxc, &
                            nlist, vstart(na + 1), vsplit(na), vlist(nlist)
     logical, intent(in) :: use_list
@@ -458,13 +468,14 @@ contains
     type(kernel_table), intent(in) :: tab
     real(dp), intent(inout) :: acc(NQ, na), vmax
     type(diffusion_params), intent(in) :: ddp   ! density diffusion (density_diffusion.f90)
+    real(dp), intent(in) :: df(na)              ! its factor per slot (rates%df)
     integer :: nb(maxc), nw(maxc)
     integer :: sa, sb, j, m, mw, c, k, s1, s2, it
     real(dp) :: xa, za, ua, wa, ra, pa2, ca, fla, wma, ma, ira, txa, txza, tza, r2max, kpa, &
                 drx, drz, r2, ts, wk, fk, dvx, dvz, vr, mu, rsum, pia, pij, fx, fz, fxa, fza, &
                 fxb, fzb, nuab, xk, gx, gz, vb, sum_ax, sum_az, sum_dr, sum_xu, sum_xw, &
                 sum_bx, sum_bz, sum_ux, sum_uz, sum_wx, sum_wz, sum_mu, mb, dfk, &
-                sum_cr, sum_fr, tca, fab, iwr, xfb, vmx, uva, wva, dtx, dtz, sum_dd, sum_nw
+                sum_cr, sum_fr, tca, fab, iwr, xfb, vmx, uva, wva, dtx, dtz
     integer :: near, ff, side
     r2max = tab%r2max
     iwr = tab%inv_wref
@@ -520,8 +531,7 @@ contains
       end do
       sum_ax = 0.0_dp; sum_az = 0.0_dp; sum_dr = 0.0_dp; sum_xu = 0.0_dp; sum_xw = 0.0_dp
       sum_bx = 0.0_dp; sum_bz = 0.0_dp; sum_ux = 0.0_dp; sum_uz = 0.0_dp; sum_wx = 0.0_dp
-      sum_wz = 0.0_dp; sum_mu = 0.0_dp; sum_cr = 0.0_dp; sum_fr = 0.0_dp; sum_dd = 0.0_dp
-      sum_nw = 0.0_dp
+      sum_wz = 0.0_dp; sum_mu = 0.0_dp; sum_cr = 0.0_dp; sum_fr = 0.0_dp
       ! fluid-fluid pairs: the general loop below with fl_a = fl_b = 1, w_b = m_b
       do j = 1, m
         sb = nb(j)
@@ -541,8 +551,9 @@ contains
         sum_dr = sum_dr + mb * fk * vr
         acc(QDR, sb) = acc(QDR, sb) + ma * fk * vr
         if (ddp%kind /= DD_NONE) then   ! delta-SPH (density_diffusion.f90)
-          sum_dd = sum_dd + density_diffusion_rate(ddp, ra, rs(sb), drz, fk, mb)
-          acc(QDD, sb) = acc(QDD, sb) + density_diffusion_rate(ddp, rs(sb), ra, -drz, fk, ma)
+          sum_dr = sum_dr + df(sa) * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, mb)
+          acc(QDR, sb) = acc(QDR, sb) + df(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
+                                                                        -drz, fk, ma)
         end if
         ! (eqs. 14-15)
         mu = h * vr / (r2 + eta2)
@@ -658,14 +669,10 @@ contains
         ! partner's term times cwall (continuity_walls), the wall's own always
         sum_dr = sum_dr + (1.0_dp - fla + fla * cwall) * wm(sb) * fk * vr
         acc(QDR, sb) = acc(QDR, sb) + (1.0_dp - fl(sb) + fl(sb) * cwall) * wma * fk * vr
-        if (ddp%walls) then   ! delta-SPH with wall neighbours, fluid partner only
-          sum_dd = sum_dd + fla * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
-          acc(QDD, sb) = acc(QDD, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
+        if (ddp%walls) then   ! delta-SPH with wall neighbours, fluid partner only (df = 1)
+          sum_dr = sum_dr + fla * density_diffusion_rate(ddp, ra, rs(sb), drz, fk, wm(sb))
+          acc(QDR, sb) = acc(QDR, sb) + fl(sb) * density_diffusion_rate(ddp, rs(sb), ra, &
                                                                         -drz, fk, wma)
-        end if
-        if (ddp%inner) then   ! the fluid partner has a wall neighbour
-          sum_nw = sum_nw + fla * (1.0_dp - fl(sb))
-          acc(QNW, sb) = acc(QNW, sb) + fl(sb) * (1.0_dp - fla)
         end if
         ! (eqs. 14-15) Monaghan artificial viscosity, for approaching pairs only, times
         ! vbf (DualSPHysics' ViscoBoundFactor; 1 in SPHysics)
@@ -770,10 +777,29 @@ contains
       acc(QMU, sa) = max(acc(QMU, sa), sum_mu)
       acc(QCR, sa) = acc(QCR, sa) + sum_cr
       acc(QFR, sa) = acc(QFR, sa) + sum_fr
-      acc(QDD, sa) = acc(QDD, sa) + sum_dd
-      acc(QNW, sa) = acc(QNW, sa) + sum_nw
     end do
     vmax = vmx
   end subroutine pair_block
+
+  ! A wall particle (dynamic: only they are in the sorted arrays with fl = 0 here) within
+  ! the kernel support of slot sa: the 3 x 3 cells around its cell (the cell list's, made
+  ! with the Verlet skin, so the support stays inside them while the list is reused).
+  logical function wall_within_support(rt, sa, r2max) result(near)
+    type(rates), intent(in) :: rt
+    integer, intent(in) :: sa
+    real(dp), intent(in) :: r2max
+    integer :: d, s1, s2, sb
+    near = .false.
+    do d = -1, 1
+      call row_range(rt%cl, rt%cl%cell(sa), d, s1, s2)
+      do sb = s1, s2
+        if (rt%fl(sb) /= 0.0_dp) cycle
+        if ((rt%xs(sa) - rt%xs(sb))**2 + (rt%zs(sa) - rt%zs(sb))**2 < r2max) then
+          near = .true.
+          return
+        end if
+      end do
+    end do
+  end function wall_within_support
 
 end module sph_forces

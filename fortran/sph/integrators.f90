@@ -11,13 +11,12 @@
 module sph_integrators
   use pywrap_kinds, only: dp, ERR_OK, ERR_UNSTABLE, ERR_NAN, ERR_STATE, ERR_INPUT, set_error
   use sph_types, only: sph_settings, KIND_FLUID, KIND_REMOVED, INT_PC, INT_SYMPLECTIC, &
-                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE, BC_DYNAMIC, WALL_MDBC, &
-                       SLIP_VEL0
+                       INT_VERLET, INT_BEEMAN, INT_SYMPLECTIC_SINGLE, uses_mdbc2
   use sph_eos, only: tait_sound_speed
   use sph_kernels, only: kernel_table, build_kernel_table
   use sph_forces, only: rates, compute_rates
   use sph_wavemaker, only: paddle_motion
-  use sph_boundaries, only: remove_escaped
+  use sph_boundaries, only: remove_escaped, remove_particle
   use sph_density_filter, only: density_filter
   use sph_wave_absorption, only: absorption_update, paddle_face_depth
   use sph_wavemaker, only: paddle_target
@@ -94,8 +93,7 @@ contains
     ! mDBC2 (the slip modes): a wall keeps the density its ghost node set, neither
     ! integrated nor floored between corrections (DualSPHysics' ComputeVelrhoBound and
     ! symplectic steps for BMODE_MDBC2 and BMODE_MDBC2OFF)
-    mdbc2 = s%boundary == BC_DYNAMIC .and. s%wall_density == WALL_MDBC .and. &
-            s%mdbc_slip /= SLIP_VEL0
+    mdbc2 = uses_mdbc2(s)
     allocate(x0(n), z0(n), u0(n), w0(n), r0(n))
     if (s%integrator == INT_VERLET) allocate(xp(n), zp(n), up(n), wp(n), rp(n))
     if (s%integrator == INT_BEEMAN) allocate(axm(n), azm(n), drm(n), ax0(n), az0(n), dr0(n))
@@ -367,12 +365,7 @@ contains
         if (abs(rho(j) / s%rho0 - 1.0_dp) > s%rho_band) then
           if (s%rho_out) then
             ! DualSPHysics' RhopOut: the fluid particle leaves the run, the walls are free
-            if (kind(j) == KIND_FLUID) then
-              kind(j) = KIND_REMOVED
-              u(j) = 0.0_dp
-              w(j) = 0.0_dp
-              nremoved = nremoved + 1
-            end if
+            if (kind(j) == KIND_FLUID) call remove_particle(j, kind, u, w, nremoved)
             cycle
           end if
           call set_error(ierr, errmsg, ERR_STATE, 'density of particle '//inum(j)//' = '// &

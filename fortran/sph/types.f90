@@ -6,7 +6,7 @@ module sph_types
   use sph_options
   implicit none
   private
-  public :: sph_settings, unpack_settings, NIOPT, NROPT
+  public :: sph_settings, unpack_settings, uses_mdbc, uses_mdbc2, NIOPT, NROPT
   public :: KIND_REMOVED, KIND_FLUID, KIND_FIXED, KIND_MOVING
   public :: BC_DYNAMIC, BC_REPULSIVE, WALL_CONTINUITY, WALL_MDBC, SLIP_VEL0, SLIP_NO_SLIP, &
             SLIP_FREE_SLIP
@@ -197,5 +197,18 @@ contains
     ! SPHysics' wall viscosity belongs to its repulsive walls; ours also to dynamic ones
     if (s%boundary == BC_DYNAMIC .and. s%viscosity /= VISC_COMBINED) s%nu_wall = 0.0_dp
   end subroutine unpack_settings
+
+  ! The dynamic walls take their densities from mDBC (mdbc.f90).
+  pure logical function uses_mdbc(s)
+    type(sph_settings), intent(in) :: s
+    uses_mdbc = s%boundary == BC_DYNAMIC .and. s%wall_density == WALL_MDBC
+  end function uses_mdbc
+
+  ! mDBC with a slip mode (DualSPHysics' mDBC2): the walls' densities, viscous velocities
+  ! and switches come from their ghost nodes only.
+  pure logical function uses_mdbc2(s)
+    type(sph_settings), intent(in) :: s
+    uses_mdbc2 = uses_mdbc(s) .and. s%mdbc_slip /= SLIP_VEL0
+  end function uses_mdbc2
 
 end module sph_types
