@@ -18,6 +18,10 @@ fortran/sph/mdbc.f90; English et al. 2022, DualSPHysics' Boundary = 2).
    and +0.58, +0.72, +0.93 % from the top layer down; with DBC the second layer +2.5 % (its
    continuity drifts), the third untouched. The tank stays at rest (max speed below 1 % of
    sqrt(g d), test_sph_still_tank's bound; measured 2.4 mm/s both, DBC 5.4).
+4. mDBC2's no-penetration correction (DualSPHysics' NoPenetration): one step of particles
+   placed within its reach of a wall and moving towards it reverses their normal velocity
+   (its factor 2 for |r_n| < 0.25 m) from the velocity of the step's last rates, to
+   round-off, and leaves every other particle as without it.
 """
 
 from __future__ import annotations
@@ -201,3 +205,83 @@ def test_still_tank_walls_hydrostatic(corrector: bool) -> None:
         assert np.mean(p[sel]) == pytest.approx(RHO0 * G * (D - zl), rel=0.02)
     assert np.hypot(ds.u.values[f], ds.w.values[f]).max() < 0.01 * np.sqrt(G * D)
     assert int(ds.removed) == 0
+
+
+def _approaching(nml: dict) -> tuple[object, int, int, int]:
+    """The still tank with three fluid particles moved near a wall: a over the bed's first
+    layer, 0.3 dx above its particles (within DualSPHysics' 0.75 dx), moving down at
+    0.5 m/s; b at 0.4 dx from the left wall's first layer, moving towards it at 0.3 m/s;
+    c over the bed as a, moving up."""
+    st = sph.initial_state(nml)
+    dx = nml["domain"]["dx"]
+    f = st.kind == 0
+    first = (~f) & np.isclose(st.depth, 0.5 * dx)
+    z_bed = st.z[first & (st.nz > 0.99)].max()
+    x_wall = st.x[first & (st.nx > 0.99)].max()
+    low = np.where(f & np.isclose(st.z, st.z[f].min()))[0]
+    a = low[np.argmin(abs(st.x[low] - 0.3))]
+    c = low[np.argmin(abs(st.x[low] - 0.45))]
+    side = np.where(f & (st.x < x_wall + 1.5 * dx) & (abs(st.z - 0.15) < 0.6 * dx))[0]
+    b = side[0]
+    st.z[[a, c]] = z_bed + 0.3 * dx
+    st.u[a], st.w[a] = 0.1, -0.5
+    st.u[c], st.w[c] = 0.1, 0.5
+    st.x[b] = x_wall + 0.4 * dx
+    st.u[b], st.w[b] = -0.3, 0.05
+    return st, a, b, c
+
+
+@pytest.mark.parametrize("integrator", ["symplectic", "verlet", "predictor_corrector"])
+def test_no_penetration_reflects_the_approach(integrator: str) -> None:
+    """mDBC2's no-penetration correction (DualSPHysics' NoPenetration): a fluid particle
+    within 1.25 dx of first-layer wall particles, nearer than 0.75 dx along their normal
+    and moving towards them, gets v_n += -(3 - 4 max(|r_n / n|, 0.25)) v_n per wall,
+    averaged (ComputeNoPenVel): the factor is 2 for |r_n| < 0.25 m, a reflection of the
+    normal velocity; the step then moves it by dt times the new velocity. One step of 1e-5 s
+    at dx = 0.02 m (the accelerations change v by up to 1.2e-3 m/s within the step, measured
+    without the correction): the bed particle's w -0.5 -> +0.5, the
+    side-wall particle's u -0.3 -> +0.3, each to 2e-3 m/s, displaced by dt v; their other
+    component, the particle moving away and every other particle are as without it."""
+    dt = 1.0e-5
+    out = {}
+    for nopen in (False, True):
+        nml = sph.load_namelist("still_tank", {
+            "physics.wall_density": "mdbc",
+            "physics.mdbc_slip": "free_slip", "physics.mdbc_no_penetration": nopen,
+            "numerics.integrator": integrator, "numerics.dt_fixed": dt})
+        st, a, b, c = _approaching(nml)
+        x0, z0, u0, w0 = st.x.copy(), st.z.copy(), st.u.copy(), st.w.copy()
+        iopt, ropt = sph._pack_options(nml)
+        ax, az, *_ = sph._api().evaluate_rates(st.x, st.z, st.u, st.w, st.rho.copy(),
+                                               st.mass, st.kind, st.nx, st.nz, st.depth,
+                                               iopt, ropt)
+        sph.advance(st, nml, dt)
+        out[nopen] = st
+    old, new = out[False], out[True]
+    assert new.w[a] == pytest.approx(0.5, abs=2e-3)
+    assert old.w[a] == pytest.approx(-0.5, abs=2e-3)
+    assert new.z[a] - z0[a] == pytest.approx(dt * new.w[a], rel=1e-9)
+    assert new.u[b] == pytest.approx(0.3, abs=2e-3)
+    # the correction from the velocity where the step's last rates were taken (Verlet: v^n;
+    # the two-stage schemes: their half step v^n + dt/2 a^n), added to v^n
+    half = 0.0 if integrator == "verlet" else 0.5 * dt
+    assert new.w[a] == pytest.approx(w0[a] - 2.0 * (w0[a] + half * az[a]), rel=1e-9)
+    assert new.u[b] == pytest.approx(u0[b] - 2.0 * (u0[b] + half * ax[b]), rel=1e-9)
+    assert new.x[b] - x0[b] == pytest.approx(dt * new.u[b], rel=1e-9)
+    assert new.u[a] == old.u[a] and new.x[a] == old.x[a]
+    assert new.w[b] == old.w[b] and new.z[b] == old.z[b]
+    changed = np.flatnonzero((new.u != old.u) | (new.w != old.w) | (new.x != old.x)
+                             | (new.z != old.z))
+    assert sorted(changed) == sorted([a, b])
+    assert c not in changed
+
+
+@pytest.mark.parametrize("overrides", [
+    {"physics.wall_density": "mdbc"},                             # vel0: DualSPHysics' mDBC
+    {"physics.mdbc_slip": "free_slip"},                           # DBC walls
+    {"physics.wall_density": "mdbc", "physics.mdbc_slip": "no_slip",
+     "numerics.integrator": "beeman"},
+])
+def test_no_penetration_needs_mdbc2(overrides: dict) -> None:
+    with pytest.raises(CaseError, match="mdbc_no_penetration"):
+        sph.load_namelist("still_tank", {"physics.mdbc_no_penetration": True, **overrides})

@@ -52,7 +52,7 @@ contains
     real(dp), intent(inout) :: x(n), z(n), u(n), w(n), rho(n), nxb(n), nzb(n)
     real(dp), intent(in) :: mass(n), dwall(n), xr(n), zr(n), nxr(n), nzr(n), t_stop
     integer, intent(inout) :: kind(n)
-    integer, intent(in) :: iopt(21)
+    integer, intent(in) :: iopt(22)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(inout) :: t, dt_last, dt_next, work_bnd, absorb(5)
     integer, intent(inout) :: step, nremoved
@@ -73,7 +73,7 @@ contains
                             az, drho, dt_cv, fmax, xu, xw, fa_sph, cs_max, mu_max)
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), u(n), w(n), rho(n), mass(n), nxb(n), nzb(n), dwall(n)
-    integer, intent(in) :: iopt(21)
+    integer, intent(in) :: iopt(22)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(out) :: ax(n), az(n), drho(n), dt_cv, fmax, xu(n), xw(n), fa_sph, &
                              cs_max, mu_max
@@ -143,7 +143,7 @@ contains
     integer, intent(in) :: n, kind(n), min_nb, ng, method
     real(dp), intent(in) :: x(n), z(n), rho(n), mass(n), xg(ng), dxg, floor_z(ng), x_lo, x_hi
     real(dp), intent(in) :: vol_width
-    integer, intent(in) :: iopt(21)
+    integer, intent(in) :: iopt(22)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(out) :: eta(ng), divr(n)
     type(sph_settings) :: s
@@ -174,7 +174,7 @@ contains
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), mass(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(21)
+    integer, intent(in) :: iopt(22)
     real(dp), intent(in) :: ropt(40)
     type(sph_settings) :: s
     type(kernel_table) :: tab
@@ -192,7 +192,7 @@ contains
     integer, intent(in) :: n, kind(n)
     real(dp), intent(in) :: x(n), z(n), u(n), w(n), mass(n), nxb(n), nzb(n), dwall(n)
     real(dp), intent(inout) :: rho(n)
-    integer, intent(in) :: iopt(21)
+    integer, intent(in) :: iopt(22)
     real(dp), intent(in) :: ropt(40)
     real(dp), intent(out) :: ub(n), wb(n), on(n)
     type(sph_settings) :: s

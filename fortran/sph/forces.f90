@@ -47,6 +47,10 @@ module sph_forces
     ! with mDBC: the velocity each wall particle shows in the viscous terms and 1, or 0 for
     ! a wall switched off (mdbc.f90's slip modes; the fluid entries are not used)
     real(dp), allocatable :: ub(:), wb(:), won(:)
+    ! with mDBC2's no-penetration correction (s%no_penetration): the velocity correction
+    ! of each fluid particle moving towards a first-layer wall particle, by component (0: none;
+    ! no_penetration_shift)
+    real(dp), allocatable :: npu(:), npw(:)
     real(dp) :: dt_cv = huge(1.0_dp)     ! min h / (c_a + max_b |mu_ab|)
     real(dp) :: fmax = 0.0_dp            ! max |dv/dt| of the fluid
     ! SPHysics' (variable_time_step_2D) limits: max_a c_a over the fluid, max over the pairs
@@ -201,6 +205,16 @@ contains
       end do
       !$omp end do
     end if
+    if (s%no_penetration) then
+      !$omp do schedule(static)
+      do sa = 1, na
+        i = rt%cl%order(sa)
+        rt%npu(i) = 0.0_dp; rt%npw(i) = 0.0_dp
+        if (rt%fl(sa) /= 0.0_dp) call no_penetration_shift(rt, sa, n, dwall, s%dx, &
+                                                           tab%r2max, rt%npu(i), rt%npw(i))
+      end do
+      !$omp end do
+    end if
     ! static shares, about those of the gather above: each thread works mostly on the
     ! particles it gathered itself, in a slab of the flume (cells numbered z fastest);
     ! measured faster than dynamic blocks, whose data keeps moving between the cores' caches
@@ -220,6 +234,7 @@ contains
       rt%ax(i) = 0.0_dp; rt%az(i) = 0.0_dp; rt%drho(i) = 0.0_dp
       rt%xu(i) = 0.0_dp; rt%xw(i) = 0.0_dp; rt%crossed(i) = 0
       rt%txx(i) = 0.0_dp; rt%txz(i) = 0.0_dp; rt%tzz(i) = 0.0_dp
+      rt%npu(i) = 0.0_dp; rt%npw(i) = 0.0_dp
     end do
     !$omp end do nowait
     !$omp do schedule(static)
@@ -287,13 +302,13 @@ contains
     if (allocated(rt%ax)) then
       if (size(rt%ax) == n .and. size(rt%acc, 3) == nt) return
       deallocate(rt%vstart, rt%vsplit, rt%vlist, rt%kb, rt%lo, rt%hi, rt%reach, rt%xb, rt%zb)
-      deallocate(rt%ub, rt%wb, rt%won, rt%uvs, rt%wvs)
+      deallocate(rt%ub, rt%wb, rt%won, rt%uvs, rt%wvs, rt%npu, rt%npw)
       deallocate(rt%crossed, rt%ax, rt%az, rt%drho, rt%xu, rt%xw, rt%txx, rt%txz, rt%tzz, &
                  rt%xs, rt%zs, rt%us, rt%ws, rt%rs, rt%ms, rt%pr2, rt%cs, rt%fl, rt%wm, &
                  rt%nxs, rt%nzs, rt%sxx, rt%sxz, rt%szz, rt%ir, rt%kp, rt%tc, rt%df, rt%acc)
     end if
-    allocate(rt%ub(n), rt%wb(n), rt%won(n), rt%uvs(n), rt%wvs(n))
-    rt%ub = 0.0_dp; rt%wb = 0.0_dp; rt%won = 1.0_dp
+    allocate(rt%ub(n), rt%wb(n), rt%won(n), rt%uvs(n), rt%wvs(n), rt%npu(n), rt%npw(n))
+    rt%ub = 0.0_dp; rt%wb = 0.0_dp; rt%won = 1.0_dp; rt%npu = 0.0_dp; rt%npw = 0.0_dp
     allocate(rt%crossed(n), rt%ax(n), rt%az(n), rt%drho(n), rt%xu(n), rt%xw(n), rt%txx(n), &
              rt%txz(n), rt%tzz(n), rt%xs(n), rt%zs(n), rt%us(n), rt%ws(n), rt%rs(n), rt%ms(n), &
              rt%pr2(n), rt%cs(n), rt%fl(n), rt%wm(n), rt%nxs(n), rt%nzs(n), rt%sxx(n), &
@@ -801,5 +816,64 @@ contains
       end do
     end do
   end function wall_within_support
+
+  ! mDBC2's no-penetration correction of a fluid particle (DualSPHysics v5.4, NoPenetration
+  ! with SlipMode no_slip / free_slip: JSphCpu::InteractionForcesFluid and ComputeNoPenVel).
+  ! Over the dynamic wall particles b of the first layer (|2 d_b n_b| < 1.75 dp, the vector
+  ! to the ghost node) within 1.25 dp of fluid particle a whose distance from b along n_b is
+  ! below 0.75 |2 d_b n_b|, and for each component k (x, z) with |n_k| > 0.001 dp and
+  ! r_k n_k < 0.75, r = x_a - x_b: where the relative velocity v_k = (v_a - v_b)_k moves
+  ! towards the wall (v_k n_k < 0), delta_k -= (3 - 4 max(|r_k / n_k|, 0.25)) v_k n_k^2 and
+  ! the wall counts; the correction is delta_k over the count (0 where none counts).
+  ! As written there, r_k n_k and r_k / n_k are taken in metres, not in units of dp: below
+  ! dp = 0.25 m the factor is 2 wherever |r_k| < 0.25 |n_k| m, a reflection of v_k n_k.
+  ! The integrators (integrators.f90) then set v_k = v_k^n + delta_k and the step's
+  ! displacement to dt v_k.
+  subroutine no_penetration_shift(rt, sa, n, dwall, dx, r2max, du, dw)
+    type(rates), intent(in) :: rt
+    integer, intent(in) :: sa, n
+    real(dp), intent(in) :: dwall(n), dx, r2max
+    real(dp), intent(out) :: du, dw
+    ! DualSPHysics' thresholds: within 1.25 dp, the first layer (|boundnor| < 1.75 dp),
+    ! normal distance below 0.75 |boundnor|, a component of the normal above 0.001 dp,
+    ! r_k n_k below 0.75 (m); the factor's lower bound of |r_k / n_k| (m)
+    real(dp), parameter :: REACH = 1.25_dp, LAYER = 1.75_dp, NORMAL = 0.75_dp, &
+                           COMP = 1.0e-3_dp, RN_MAX = 0.75_dp, RATIO_MIN = 0.25_dp
+    integer :: d, s1, s2, sb
+    real(dp) :: rx, rz, r2, bn, cx, cz, sx, sz
+    cx = 0.0_dp; cz = 0.0_dp; sx = 0.0_dp; sz = 0.0_dp
+    do d = -1, 1
+      call row_range(rt%cl, rt%cl%cell(sa), d, s1, s2)
+      do sb = s1, s2
+        if (rt%fl(sb) /= 0.0_dp) cycle
+        rx = rt%xs(sa) - rt%xs(sb)
+        rz = rt%zs(sa) - rt%zs(sb)
+        r2 = rx * rx + rz * rz
+        if (.not. (r2 < r2max .and. r2 < (REACH * dx)**2)) cycle
+        bn = 2.0_dp * dwall(rt%cl%order(sb))
+        if (.not. (bn < LAYER * dx .and. rt%nxs(sb) * rx + rt%nzs(sb) * rz < NORMAL * bn)) cycle
+        if (rx * rt%nxs(sb) < RN_MAX .and. abs(rt%nxs(sb)) > COMP * dx) &
+          call towards(rt%us(sa) - rt%us(sb), rt%nxs(sb), rx, cx, sx)
+        if (rz * rt%nzs(sb) < RN_MAX .and. abs(rt%nzs(sb)) > COMP * dx) &
+          call towards(rt%ws(sa) - rt%ws(sb), rt%nzs(sb), rz, cz, sz)
+      end do
+    end do
+    du = 0.0_dp
+    dw = 0.0_dp
+    if (cx > 0.0_dp) du = sx / cx
+    if (cz > 0.0_dp) dw = sz / cz
+
+  contains
+
+    ! One component: relative velocity v, unit normal's component nk, separation rk.
+    pure subroutine towards(v, nk, rk, cnt, sh)
+      real(dp), intent(in) :: v, nk, rk
+      real(dp), intent(inout) :: cnt, sh
+      if (.not. v * nk < 0.0_dp) return
+      cnt = cnt + 1.0_dp
+      sh = sh - (3.0_dp - 4.0_dp * max(abs(rk / nk), RATIO_MIN)) * v * nk * nk
+    end subroutine towards
+
+  end subroutine no_penetration_shift
 
 end module sph_forces

@@ -78,7 +78,7 @@ contains
     real(dp), allocatable :: axm(:), azm(:), drm(:), ax0(:), az0(:), dr0(:)
     real(dp) :: dt, eps, dtp, mu1, csn
     integer :: nloc, i
-    logical :: fluid, first_verlet, euler, fresh, walls, mdbc2
+    logical :: fluid, first_verlet, euler, fresh, walls, mdbc2, nopen
     type(sph_settings) :: s   ! s_in with the active-absorption state (wave_absorption.f90)
 
     ierr = ERR_OK
@@ -94,6 +94,13 @@ contains
     ! integrated nor floored between corrections (DualSPHysics' ComputeVelrhoBound and
     ! symplectic steps for BMODE_MDBC2 and BMODE_MDBC2OFF)
     mdbc2 = uses_mdbc2(s)
+    nopen = mdbc2 .and. s%no_penetration
+    if (s%no_penetration .and. (.not. mdbc2 .or. s%integrator == INT_BEEMAN)) then
+      call set_error(ierr, errmsg, ERR_INPUT, 'advance: the no-penetration correction '// &
+                     'needs mDBC2 (mdbc_slip no_slip or free_slip) and an integrator '// &
+                     'other than beeman')
+      return
+    end if
     allocate(x0(n), z0(n), u0(n), w0(n), r0(n))
     if (s%integrator == INT_VERLET) allocate(xp(n), zp(n), up(n), wp(n), rp(n))
     if (s%integrator == INT_BEEMAN) allocate(axm(n), azm(n), drm(n), ax0(n), az0(n), dr0(n))
@@ -166,6 +173,7 @@ contains
           z(i) = z0(i) + dt * (w(i) + rt%xw(i))
           u(i) = u0(i) + dt * rt%ax(i)
           w(i) = w0(i) + dt * rt%az(i)
+          if (nopen) call no_penetration(i)
         end do
         !$omp end parallel do
         work_bnd = work_bnd + dt * rt%power_bnd
@@ -227,6 +235,7 @@ contains
           if (fluid) then
             x(i) = x0(i) + dt * (u0(i) + rt%xu(i)) + 0.5_dp * dt * dt * rt%ax(i)
             z(i) = z0(i) + dt * (w0(i) + rt%xw(i)) + 0.5_dp * dt * dt * rt%az(i)
+            if (nopen) call no_penetration(i)
           end if
         end do
         !$omp end parallel do
@@ -337,9 +346,27 @@ contains
         w(i) = w0(i) + dt * rt%az(i)
         x(i) = x0(i) + 0.5_dp * dt * (u0(i) + u(i))
         z(i) = z0(i) + 0.5_dp * dt * (w0(i) + w(i))
+        if (nopen) call no_penetration(i)
       end do
       !$omp end parallel do
     end subroutine symplectic_full_step
+
+    ! mDBC2's no-penetration correction (forces.f90's no_penetration_shift) at the end of
+    ! the step of fluid particle i: in each corrected component the velocity is v^n plus
+    ! the correction and the displacement dt times it (DualSPHysics' ComputeSymplecticCorr
+    ! and ComputeVerletVarsFluid with MDBC2_NoPen; with the predictor-corrector, ours, the
+    ! same at its final update).
+    subroutine no_penetration(i)
+      integer, intent(in) :: i
+      if (rt%npu(i) /= 0.0_dp) then
+        u(i) = u0(i) + rt%npu(i)
+        x(i) = x0(i) + dt * u(i)
+      end if
+      if (rt%npw(i) /= 0.0_dp) then
+        w(i) = w0(i) + rt%npw(i)
+        z(i) = z0(i) + dt * w(i)
+      end if
+    end subroutine no_penetration
 
     ! Advance the clock, remove escaped particles, check the state, filter the density.
     subroutine finish_step()

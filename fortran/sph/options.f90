@@ -4,7 +4,7 @@
 module sph_options
   implicit none
   private
-  integer, parameter, public :: NIOPT = 21, NROPT = 40
+  integer, parameter, public :: NIOPT = 22, NROPT = 40
   integer, parameter, public :: IOPT_KERNEL = 1
   integer, parameter, public :: IOPT_BOUNDARY = 2
   integer, parameter, public :: IOPT_INTEGRATOR = 3
@@ -26,6 +26,7 @@ module sph_options
   integer, parameter, public :: IOPT_MDBC_SLIP = 19
   integer, parameter, public :: IOPT_MDBC_CORRECTOR = 20
   integer, parameter, public :: IOPT_RHO_OUT = 21
+  integer, parameter, public :: IOPT_NO_PENETRATION = 22
   integer, parameter, public :: ROPT_H = 1
   integer, parameter, public :: ROPT_DX = 2
   integer, parameter, public :: ROPT_RHO0 = 3

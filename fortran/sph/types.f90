@@ -59,6 +59,7 @@ module sph_types
     integer :: wall_density = WALL_CONTINUITY
     integer :: mdbc_slip = SLIP_VEL0
     logical :: mdbc_corrector = .false. ! mDBC at the corrector's evaluation too (MdbcCorrector)
+    logical :: no_penetration = .false. ! mDBC2's no-penetration correction (NoPenetration)
     real(dp) :: mdbc_cond = 0.0_dp      ! mDBC first order only up to this condition number (0: any)
     integer :: dbc_every = 1            ! SPHysics' ndt_DBCPerform
     logical :: dbc_floor = .true.       ! dynamic wall density floored at rho0
@@ -161,6 +162,7 @@ contains
     s%wall_density = iopt(IOPT_WALL_DENSITY)
     s%mdbc_slip = iopt(IOPT_MDBC_SLIP)
     s%mdbc_corrector = iopt(IOPT_MDBC_CORRECTOR) /= 0
+    s%no_penetration = iopt(IOPT_NO_PENETRATION) /= 0
     s%mdbc_cond = ropt(ROPT_MDBC_COND)
     s%dbc_every = max(iopt(IOPT_DBC_EVERY), 1)
     s%dbc_floor = iopt(IOPT_DBC_FLOOR) /= 0

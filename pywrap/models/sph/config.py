@@ -120,6 +120,12 @@ SPH_SCHEMA: Schema = {
         "mdbc_corrector": Param("bool", False, "mDBC's correction at the second evaluation of "
                                 "the two-stage integrators too (DualSPHysics' MdbcCorrector; "
                                 "default: the first only)"),
+        "mdbc_no_penetration": Param("bool", False, "mDBC2's no-penetration correction "
+                                     "(DualSPHysics' NoPenetration; mdbc_slip = no_slip or "
+                                     "free_slip, not with integrator = 'beeman'): a fluid "
+                                     "particle within 1.25 dx of the first wall layer and "
+                                     "moving towards it has that velocity component "
+                                     "corrected"),
         "mdbc_condition_limit": Param(F, 0.0, "mDBC's first order only where the condition "
                                       "number of its scaled matrix is at most this (ours, "
                                       "the limit of DualSPHysics' mDBC2 is 50; 0: wherever "
@@ -335,6 +341,16 @@ def check_case(nml: dict[str, dict[str, Any]]) -> None:
             f"sph physics.wall_density = 'mdbc' needs physics.boundary = 'dynamic' and "
             f"geometry.fill = 'lattice' (got {ph['boundary']!r}, {g['fill']!r}): its ghost "
             "nodes mirror the layered wall particles across the solid surface"
+        )
+    if ph["mdbc_no_penetration"] and (ph["wall_density"] != "mdbc"
+                                      or ph["mdbc_slip"] == "vel0"
+                                      or nml["numerics"]["integrator"] == "beeman"):
+        raise CaseError(
+            "sph physics.mdbc_no_penetration needs physics.wall_density = 'mdbc', "
+            "physics.mdbc_slip = 'no_slip' or 'free_slip' and numerics.integrator other than "
+            f"'beeman' (got {ph['wall_density']!r}, {ph['mdbc_slip']!r}, "
+            f"{nml['numerics']['integrator']!r}): it corrects mDBC2's fluid at the end of a "
+            "two-stage or Verlet step"
         )
     if g["fill"] == "sphysics":
         _check_sphysics_fill(nml)

@@ -220,6 +220,7 @@ def _pack_options(nml: dict[str, dict[str, Any]]) -> tuple[np.ndarray, np.ndarra
         "dd_kind": DENSITY_DIFFUSIONS.index(ph["density_diffusion"]),
         "wm_absorb": int(wm["absorption"] != "none"),
         "rho_out": RHO_OUTS.index(nu["rho_out"]),
+        "no_penetration": int(ph["mdbc_no_penetration"]),
     }
     c0 = ph["coef"] * math.sqrt(ph["g"] * ph["h_swl"])
     margin = 2.0 * d["dx"]

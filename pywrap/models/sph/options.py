@@ -20,7 +20,7 @@ IOPT = (
     "kernel", "boundary", "integrator", "search", "sps", "filter_every", "verlet_every",
     "wm_kind", "filter_kind", "viscosity", "tensile", "xsph_walls", "dbc_every", "dbc_floor",
     "dd_kind", "wm_absorb", "continuity_walls", "wall_density", "mdbc_slip", "mdbc_corrector",
-    "rho_out",
+    "rho_out", "no_penetration",
 )
 ROPT = (
     "h", "dx", "rho0", "c0", "gamma", "g", "alpha_visc", "beta_visc", "nu", "nu_wall",
