@@ -12,7 +12,8 @@
 !         16 active wave absorption (0/1), 17 dynamic wall particles in the fluid's
 !         continuity (0/1), 18 dynamic wall density (0 continuity, 1 mDBC), 19 mDBC wall
 !         velocity (1 prescribed, 2 no-slip, 3 free-slip), 20 mDBC at the corrector (0/1),
-!         21 a fluid particle outside rho_band: 0 stops the run, 1 is removed (RhopOut)
+!         21 a fluid particle outside rho_band: 0 stops the run, 1 is removed (RhopOut),
+!         22 mDBC2's no-penetration correction (0/1; DualSPHysics' NoPenetration)
 !   ropt: 1 h, 2 dx, 3 rho0, 4 c0, 5 gamma, 6 g, 7 alpha_visc, 8 beta_visc, 9 nu, 10 nu_wall,
 !         11 cs_sps, 12 ci_sps, 13 eps_xsph, 14 cfl, 15 dt_fixed, 16 xmin, 17 xmax, 18 zmin,
 !         19 zmax, 20 h_swl, 21 z_swl, 22 rho_band, 23 wm_stroke, 24 wm_omega, 25 wm_phase,

@@ -94,8 +94,8 @@ contains
     ! integrated nor floored between corrections (DualSPHysics' ComputeVelrhoBound and
     ! symplectic steps for BMODE_MDBC2 and BMODE_MDBC2OFF)
     mdbc2 = uses_mdbc2(s)
-    nopen = mdbc2 .and. s%no_penetration
-    if (s%no_penetration .and. (.not. mdbc2 .or. s%integrator == INT_BEEMAN)) then
+    nopen = s%no_penetration
+    if (nopen .and. (.not. mdbc2 .or. s%integrator == INT_BEEMAN)) then
       call set_error(ierr, errmsg, ERR_INPUT, 'advance: the no-penetration correction '// &
                      'needs mDBC2 (mdbc_slip no_slip or free_slip) and an integrator '// &
                      'other than beeman')
