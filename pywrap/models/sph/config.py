@@ -21,6 +21,7 @@ WALL_DENSITIES = ("continuity", "mdbc")
 MDBC_SLIPS = ("vel0", "no_slip", "free_slip")
 WAVEMAKERS = ("none", "piston", "flap", "piston_flap")
 FILLS = ("lattice", "sphysics")
+BED_FILLS = ("lattice", "graded")
 SEARCHES = ("cells", "all_pairs")
 # SPHysics' filters of the density, then ours of the departure from hydrostatic
 FILTERS = ("shepard", "mls", "shepard_hydrostatic", "mls_hydrostatic")
@@ -66,6 +67,11 @@ SPH_SCHEMA: Schema = {
                       "boundaries along the surfaces) or 'sphysics' (SPHysics 2D v2.2's "
                       "generator, BEACH geometry, repulsive boundaries: see "
                       "docs/sphysics_mapping.md)", choices=FILLS),
+        "bed_fill": Param("str", "lattice", "fill 'lattice', fluid columns whose bed cuts the "
+                          "lattice (the beach): 'lattice' (cell centres at least 0.45 dx above "
+                          "the bed) or 'graded' (the lowest 4-5 dx of each such column hold "
+                          "round(height/dx) evenly spaced particles from the bed up, so the "
+                          "column holds its water: docs/numerics_sph.md)", choices=BED_FILLS),
         "fluid_x0": Param("floats", [0.0], "left edges of the fluid boxes", "m",
                           lo=-LENGTH, hi=LENGTH),
         "fluid_x1": Param("floats", [0.5], "right edges of the fluid boxes", "m",
@@ -351,6 +357,11 @@ def check_case(nml: dict[str, dict[str, Any]]) -> None:
             f"'beeman' (got {ph['wall_density']!r}, {ph['mdbc_slip']!r}, "
             f"{nml['numerics']['integrator']!r}): it corrects mDBC2's fluid at the end of a "
             "two-stage or Verlet step"
+        )
+    if g["bed_fill"] != "lattice" and g["fill"] != "lattice":
+        raise CaseError(
+            f"sph geometry.bed_fill = {g['bed_fill']!r} needs geometry.fill = 'lattice' (got "
+            f"{g['fill']!r}): SPHysics' generator lays its own fluid over the beach"
         )
     if g["fill"] == "sphysics":
         _check_sphysics_fill(nml)
