@@ -51,6 +51,7 @@ def test_comparison_sph_half_keeps_the_paper_flume_and_paddle() -> None:
     assert paper["wavemaker"]["absorption"] == "none"  # SPHysics has no absorber
     assert comp["wavemaker"]["absorption"] == "awas"
     assert comp["physics"]["boundary"] == "dynamic" and comp["geometry"]["fill"] == "lattice"
+    assert comp["geometry"]["bed_fill"] == "graded"  # the beach's columns hold their water
 
 
 def test_run_sph_takes_the_variant_file(tmp_path: Path) -> None:
