@@ -12,6 +12,7 @@ import math
 from pathlib import Path
 
 import f90nml
+import pytest
 
 from pywrap import cases, sph
 from pywrap.__main__ import main
@@ -52,6 +53,7 @@ def test_comparison_sph_half_keeps_the_paper_flume_and_paddle() -> None:
     assert comp["wavemaker"]["absorption"] == "awas"
     assert comp["physics"]["boundary"] == "dynamic" and comp["geometry"]["fill"] == "lattice"
     assert comp["geometry"]["bed_fill"] == "graded"  # the beach's columns hold their water
+    assert comp["domain"]["h"] == pytest.approx(2.0 * comp["domain"]["dx"])
 
 
 def test_run_sph_takes_the_variant_file(tmp_path: Path) -> None:
