@@ -134,22 +134,21 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
                               geo["fluid_z1"], strict=True):
         xs = np.arange(x0 + 0.5 * dx, x1 - 1e-9, dx)
         zs = np.arange(z0 + 0.5 * dx, z1 - 1e-9, dx)
-        X, Z = np.meshgrid(xs, zs, indexing="ij")
-        px, pz = X.ravel(), Z.ravel()
-        keep = pz > bed_height(px, geo) + 0.45 * dx
-        px, pz = px[keep], pz[keep]
+        cx, cz = np.meshgrid(xs, zs, indexing="ij")  # a row per column
+        keep = cz > bed_height(cx, geo) + 0.45 * dx
         if geo["bed_fill"] == "graded":
-            px, pz = _graded_columns(px, pz, xs, z0, z1, dx, geo)
+            px, pz = _graded_columns(cx, cz, keep, z0, z1, dx, geo)
+        else:
+            px, pz = cx[keep], cz[keep]
         fx.append(px)
         fz.append(pz)
     fx_a = np.concatenate(fx)
     fz_a = np.concatenate(fz)
-    keep = np.ones(fx_a.size, dtype=bool)
     if wm["kind"] == "piston_flap":  # none between the rest line and the extended paddle
         # (a cell centre exactly dx/2 in front of the paddle is kept, as for the piston)
-        keep &= (fx_a < wm["x"]) | (fx_a > wm["x"] + paddle_extension(fz_a, nml)
-                                     + (0.5 - 1e-6) * dx)
-    fx_a, fz_a = fx_a[keep], fz_a[keep]
+        keep = (fx_a < wm["x"]) | (fx_a > wm["x"] + paddle_extension(fz_a, nml)
+                                   + (0.5 - 1e-6) * dx)
+        fx_a, fz_a = fx_a[keep], fz_a[keep]
     if bnd.shape[0] and fx_a.size:
         keep = _clear_of(fx_a, fz_a, bnd[:, 0], bnd[:, 1], 0.9 * dx)
         fx_a, fz_a = fx_a[keep], fz_a[keep]
@@ -177,10 +176,11 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
 GRADED_BAND = 4.0  # bed_fill 'graded': the band is the lowest 4-5 dx of a column
 
 
-def _graded_columns(px: np.ndarray, pz: np.ndarray, xs: np.ndarray, z0: float, z1: float,
+def _graded_columns(cx: np.ndarray, cz: np.ndarray, keep: np.ndarray, z0: float, z1: float,
                     dx: float, geo: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
-    """geometry.bed_fill = 'graded': refill the foot of each lattice column whose bed rises
-    inside the box (z_bed > z0).
+    """geometry.bed_fill = 'graded': the fluid points of one box's lattice (cx, cz: cell centres,
+    a row per column; keep: the lattice fill's mask), the foot of each column whose bed rises
+    inside the box (z_bed > z0) refilled.
 
     A cell-centred column over a bed that cuts its cells keeps centres at least 0.45 dx above
     the bed, so its lowest particle sits 0.45-1.45 dx up and the column holds on average
@@ -190,23 +190,19 @@ def _graded_columns(px: np.ndarray, pz: np.ndarray, xs: np.ndarray, z0: float, z
     shallower) holds m = nint((e - z_bed)/dx) particles at z_bed + (k + 1/2)(e - z_bed)/m:
     m dx^2 is the band's area to within dx^2/2, zero on average, and the spacing stays within
     0.9-1.125 dx where the band is full. Columns over a bed at or below z0 are unchanged."""
-    band = GRADED_BAND * dx
-    bed = bed_height(xs, geo)
+    bed = bed_height(cx[:, 0], geo)
     cut = bed > z0 + 1e-9 * dx
-    if not cut.any():
-        return px, pz
-    moved = np.isin(px, xs[cut])
-    out_x, out_z = [px[~moved]], [pz[~moved]]
-    for xc, zb in zip(xs[cut], bed[cut], strict=True):
-        edge = z0 + math.ceil((zb + band - z0) / dx - 1e-9) * dx
+    out_x, out_z = [cx[~cut][keep[~cut]]], [cz[~cut][keep[~cut]]]
+    for i in np.flatnonzero(cut):
+        zb = bed[i]
+        edge = z0 + math.ceil((zb + GRADED_BAND * dx - z0) / dx - 1e-9) * dx
         top = min(edge, z1)
         m = math.floor((top - zb) / dx + 0.5)
         if m <= 0:
             continue
-        lattice = z0 + dx * (np.arange(round((edge - z0) / dx), math.ceil((z1 - z0) / dx)) + 0.5)
         col = np.concatenate([zb + (np.arange(m) + 0.5) * (top - zb) / m,
-                              lattice[lattice < z1 - 1e-9]])
-        out_x.append(np.full(col.size, xc))
+                              cz[i][cz[i] - 0.5 * dx > edge - 1e-9 * dx]])
+        out_x.append(np.full(col.size, cx[i, 0]))
         out_z.append(col)
     return np.concatenate(out_x), np.concatenate(out_z)
 
