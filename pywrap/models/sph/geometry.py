@@ -135,9 +135,10 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
         xs = np.arange(x0 + 0.5 * dx, x1 - 1e-9, dx)
         zs = np.arange(z0 + 0.5 * dx, z1 - 1e-9, dx)
         cx, cz = np.meshgrid(xs, zs, indexing="ij")  # a row per column
-        keep = cz > bed_height(cx, geo) + 0.45 * dx
+        bed = bed_height(xs, geo)  # under each column
+        keep = cz > bed[:, None] + 0.45 * dx
         if geo["bed_fill"] == "graded":
-            px, pz = _graded_columns(cx, cz, keep, z0, z1, dx, geo)
+            px, pz = _graded_columns(cx, cz, keep, bed, z0, z1, dx)
         else:
             px, pz = cx[keep], cz[keep]
         fx.append(px)
@@ -176,11 +177,11 @@ def build_particles(nml: dict[str, dict[str, Any]]) -> Particles:
 GRADED_BAND = 4.0  # bed_fill 'graded': the band is the lowest 4-5 dx of a column
 
 
-def _graded_columns(cx: np.ndarray, cz: np.ndarray, keep: np.ndarray, z0: float, z1: float,
-                    dx: float, geo: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+def _graded_columns(cx: np.ndarray, cz: np.ndarray, keep: np.ndarray, bed: np.ndarray,
+                    z0: float, z1: float, dx: float) -> tuple[np.ndarray, np.ndarray]:
     """geometry.bed_fill = 'graded': the fluid points of one box's lattice (cx, cz: cell centres,
-    a row per column; keep: the lattice fill's mask), the foot of each column whose bed rises
-    inside the box (z_bed > z0) refilled.
+    a row per column; keep: the lattice fill's mask; bed: the bed height under each column),
+    the foot of each column whose bed rises inside the box (z_bed > z0) refilled.
 
     A cell-centred column over a bed that cuts its cells keeps centres at least 0.45 dx above
     the bed, so its lowest particle sits 0.45-1.45 dx up and the column holds on average
@@ -190,7 +191,6 @@ def _graded_columns(cx: np.ndarray, cz: np.ndarray, keep: np.ndarray, z0: float,
     shallower) holds m = nint((e - z_bed)/dx) particles at z_bed + (k + 1/2)(e - z_bed)/m:
     m dx^2 is the band's area to within dx^2/2, zero on average, and the spacing stays within
     0.9-1.125 dx where the band is full. Columns over a bed at or below z0 are unchanged."""
-    bed = bed_height(cx[:, 0], geo)
     cut = bed > z0 + 1e-9 * dx
     out_x, out_z = [cx[~cut][keep[~cut]]], [cz[~cut][keep[~cut]]]
     for i in np.flatnonzero(cut):
