@@ -54,6 +54,9 @@ def test_comparison_sph_half_keeps_the_paper_flume_and_paddle() -> None:
     assert comp["physics"]["boundary"] == "dynamic" and comp["geometry"]["fill"] == "lattice"
     assert comp["geometry"]["bed_fill"] == "graded"  # the beach's columns hold their water
     assert comp["domain"]["h"] == pytest.approx(2.0 * comp["domain"]["dx"])
+    # no viscous fluid-wall terms: on the flat decay flume at H/dx = 4 the loss over two
+    # wavelengths falls from 6.2 % to 2.3 % without them (docs/benchmarks.md)
+    assert comp["physics"]["visco_bound_factor"] == 0.0
 
 
 def test_run_sph_takes_the_variant_file(tmp_path: Path) -> None:
