@@ -102,7 +102,8 @@ def test_graded_fill_needs_the_lattice_fill() -> None:
 def test_graded_fill_keeps_still_water_level_with_mdbc2() -> None:
     """The flat bed's level (fluid particles over 0.2-0.9 m, dx^2 each, averaged over
     1.5-3 s) stays within 0.15 dx of rest with the graded fill; the lattice fill's gap,
-    0.43 dx per dx of slope, lowers it by about 0.44 dx (measured -8.9 mm; graded -2.2 mm)."""
+    0.43 dx per dx of slope, lowers it by about 0.4 dx (measured -8.2 mm; graded -1.5 mm;
+    with the viscous fluid-wall terms, physics.visco_bound_factor = 1, -8.9 / -2.2 mm)."""
     dx = 0.02
     level = {}
     for bed_fill in ("lattice", "graded"):
