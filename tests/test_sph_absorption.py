@@ -167,9 +167,10 @@ def test_absorber_leaves_the_generated_wave_alone() -> None:
     target's first harmonic (S/2 sin omega t, S from linear theory) within 10 % of S/2: the
     absorber compares the level in its window, centred x_m = 5 dx from the paddle, with the
     target wave there, which left the paddle x_m/c earlier (wave_absorption.f90). Measured:
-    5.9 % (what is left is the SPH wave's own departure from linear theory, which the
-    absorber corrects towards the target); compared with the target wave at the paddle
-    itself (no lag) the correction is 13.3 %."""
+    7.1 %; what is left is the SPH wave's own departure from linear theory, which the
+    absorber corrects towards the target. With the viscous fluid-wall terms
+    (physics.visco_bound_factor = 1) 5.9 %, and 13.3 % compared with the target wave at the
+    paddle itself (no lag)."""
     period, depth, dx = 1.4, 0.18, 0.02
     stroke = 0.02 / sph.wavemaker_transfer("piston", period, depth)
     nml = {
@@ -179,7 +180,8 @@ def test_absorber_leaves_the_generated_wave_alone() -> None:
                      "fluid_x1": [6.1], "fluid_z0": [0.0], "fluid_z1": [depth],
                      "still_water_level": depth},
         # plane_beach@comparison's physics, where the absorber is used
-        "physics": {"coef": 10.0, "kernel": "wendland", "alpha_visc": 0.005, "sps": True},
+        "physics": {"coef": 10.0, "kernel": "wendland", "alpha_visc": 0.005, "sps": True,
+                    "visco_bound_factor": 0.0},
         "numerics": {"filter_every": 0},
         "wavemaker": {"kind": "piston", "x": 0.1, "z_top": 0.3, "stroke": stroke,
                       "period": period, "ramp_time": period, "absorption": "awas",
