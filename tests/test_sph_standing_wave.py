@@ -40,8 +40,8 @@ def test_comparison_physics_without_wall_terms_keeps_more_of_the_mode() -> None:
     fluid particles, no viscous fluid-wall terms): after two periods at dx = 0.02 m the mode
     keeps 0.78 of its kinetic energy; with SPHysics' viscous fluid-wall terms
     (physics.visco_bound_factor = 1) 0.72; at dx = 0.01 m 0.87 without them, 0.80 with them
-    (the same figures on 1 and 2 threads; docs/benchmarks.md). An inviscid fluid keeps 1.0, the
-    laminar decay takes 1.4e-4 of it over the two periods."""
+    (the same figures on 1 and 2 threads; docs/benchmarks.md). An inviscid fluid keeps 1.0,
+    the laminar decay takes 1.4e-4 of it over the two periods."""
     setting = "comparison"
     kept = {}
     for factor in (0.0, 1.0):
