@@ -180,8 +180,7 @@ def test_absorber_leaves_the_generated_wave_alone() -> None:
                      "fluid_x1": [6.1], "fluid_z0": [0.0], "fluid_z1": [depth],
                      "still_water_level": depth},
         # plane_beach@comparison's physics, where the absorber is used
-        "physics": {"coef": 10.0, "kernel": "wendland", "alpha_visc": 0.005, "sps": True,
-                    "visco_bound_factor": 0.0},
+        "physics": dict(sph.load_namelist("plane_beach@comparison")["physics"]),
         "numerics": {"filter_every": 0},
         "wavemaker": {"kind": "piston", "x": 0.1, "z_top": 0.3, "stroke": stroke,
                       "period": period, "ramp_time": period, "absorption": "awas",

@@ -17,9 +17,8 @@ neighbours (fourtakas_walls, delta = 0.1), alpha = 0.01, no density filter, no S
 'shipped' with the wall densities of mDBC (English et al. 2022, physics.wall_density);
 'wendland_sps' = SPHysics' Wendland kernel at h = 2.0 dx with its laminar + SPS viscosity
 (i_visc 3, nu = 1e-6 m2/s: no artificial viscosity), the Shepard filter of 'shipped';
-'comparison' = plane_beach@comparison's physics and numerics groups, read from the case
-(now the Wendland kernel at h = 2.0 dx, SPS, alpha 0.005, no viscous fluid-wall terms,
-no density filter).
+'comparison' = plane_beach@comparison's physics and numerics groups and its h / dx, read
+from the case (cases/plane_beach/sph.comparison.nml lists them and says why).
 Not a test: run it by hand, e.g.
 
     OMP_NUM_THREADS=2 .venv/bin/python tools/bench_wave_decay.py --dx 0.01 0.005 --heights \
