@@ -1,4 +1,4 @@
-"""The analysis of tools/bench_standing_wave.py on velocity fields sampled on a lattice:
+"""The analysis of pywrap.benchmarks.standing_wave on velocity fields sampled on a lattice:
 
 - the mode's initial velocity field carries the linear standing wave's energy
   rho g a^2 L / 4 (Dean & Dalrymple 1991: half kinetic, half potential over a period; all
@@ -9,17 +9,10 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-_SPEC = importlib.util.spec_from_file_location(
-    "bench_standing_wave", Path(__file__).parents[1] / "tools" / "bench_standing_wave.py")
-assert _SPEC is not None and _SPEC.loader is not None
-bench = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(bench)
+from pywrap.benchmarks import standing_wave as bench
 
 
 def lattice(dx: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -1,23 +1,16 @@
-"""The fit of tools/bench_wave_decay.py on synthetic gauge records with a known decay: each
+"""The fit of pywrap.benchmarks.wave_decay on synthetic gauge records with a known decay: each
 run's loss comes from its own records (two runs with different decay rates, heights and mean
 levels give their own losses), to the accuracy of the sampled sinusoid fit."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pywrap import linear_theory
-
-_SPEC = importlib.util.spec_from_file_location(
-    "bench_wave_decay", Path(__file__).parents[1] / "tools" / "bench_wave_decay.py")
-assert _SPEC is not None and _SPEC.loader is not None
-bench = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(bench)
+from pywrap.benchmarks import wave_decay as bench
 
 WAVELENGTH = bench.WAVELENGTH  # m: the benchmark's (T = 1.4 s, d = 0.18 m), 1.745
 

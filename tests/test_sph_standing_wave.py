@@ -1,6 +1,6 @@
-"""A linear standing wave in a closed SPH tank (tools/bench_standing_wave.py) keeps its energy
+"""A linear standing wave in a closed SPH tank (pywrap.benchmarks.standing_wave) keeps its energy
 in its mode with SPHysics' Wendland kernel at h = 2.0 dx and its laminar + SPS viscosity
-(the decay benchmark's `wendland_sps` setting, tools/bench_wave_decay.py), and
+(the decay benchmark's `wendland_sps` setting, pywrap.benchmarks.wave_decay), and
 plane_beach@comparison's physics keeps more of it without the viscous fluid-wall terms.
 
 Linear theory (Dean & Dalrymple 1991, sec. 4.9): eta = a cos(kx) sin(omega t) in a tank of
@@ -14,22 +14,16 @@ the cubic spline at h = 1.3 dx of SPHysics' Case 3 0.10 (docs/benchmarks.md). Th
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
-_SPEC = importlib.util.spec_from_file_location(
-    "bench_standing_wave", Path(__file__).parents[1] / "tools" / "bench_standing_wave.py")
-assert _SPEC is not None and _SPEC.loader is not None
-bench = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(bench)
+from pywrap.benchmarks import standing_wave as bench
+from pywrap.benchmarks import wave_decay
 
 
 @pytest.mark.slow
 def test_wendland_laminar_sps_keeps_the_standing_mode() -> None:
     setting = "wendland_sps"
-    nml = bench.namelist(0.02, bench.decay_bench.H_RATIO[setting], [], setting)
+    nml = bench.namelist(0.02, wave_decay.h_ratio(setting), [], setting)
     (_, _, first), (_, _, last) = bench.run(nml, bench.A, [0.0, bench.T])
     assert last / first >= 0.88
 
@@ -45,7 +39,7 @@ def test_comparison_physics_without_wall_terms_keeps_more_of_the_mode() -> None:
     setting = "comparison"
     kept = {}
     for factor in (0.0, 1.0):
-        nml = bench.namelist(0.02, bench.decay_bench.H_RATIO[setting],
+        nml = bench.namelist(0.02, wave_decay.h_ratio(setting),
                              [f"physics.visco_bound_factor={factor}"], setting)
         (_, _, first), (_, _, last) = bench.run(nml, bench.A, [0.0, 2.0 * bench.T])
         kept[factor] = last / first

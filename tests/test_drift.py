@@ -1,4 +1,4 @@
-"""The theories and the particle drift of tools/sph_drift.py.
+"""The mass-transport theories and the particle drift of pywrap.analysis.drift.
 
 - Longuet-Higgins' (1953) closed-channel mass transport carries no net transport and is
   5/4 a^2 omega k / sinh^2 kd forward at the bed (his eq. for the bottom's edge value); the
@@ -10,19 +10,13 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import quad
 
-_SPEC = importlib.util.spec_from_file_location(
-    "sph_drift", Path(__file__).parents[1] / "tools" / "sph_drift.py")
-assert _SPEC is not None and _SPEC.loader is not None
-tool = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(tool)
+from pywrap.analysis import drift
 
 T, OMEGA = 1.4, 2.0 * math.pi / 1.4
 
@@ -31,18 +25,18 @@ T, OMEGA = 1.4, 2.0 * math.pi / 1.4
 def test_theories_carry_no_net_transport(kd: float) -> None:
     d, a = 0.18, 0.005
     k = kd / d
-    lh = quad(lambda mu: float(tool.longuet_higgins(mu, k, d, a, OMEGA)), 0.0, 1.0)[0]
-    inv = quad(lambda mu: float(tool.stokes_closed(mu, k, d, a, OMEGA)), 0.0, 1.0)[0]
+    lh = quad(lambda mu: float(drift.longuet_higgins(mu, k, d, a, OMEGA)), 0.0, 1.0)[0]
+    inv = quad(lambda mu: float(drift.stokes_closed(mu, k, d, a, OMEGA)), 0.0, 1.0)[0]
     scale = a * a * OMEGA * k / math.sinh(kd) ** 2  # m/s
     assert abs(lh) < 1e-9 * scale
     assert abs(inv) < 1e-9 * scale
     # bed value of Longuet-Higgins' solution: 5/4 a^2 omega k / sinh^2 kd
-    assert float(tool.longuet_higgins(1.0, k, d, a, OMEGA)) == pytest.approx(1.25 * scale,
+    assert float(drift.longuet_higgins(1.0, k, d, a, OMEGA)) == pytest.approx(1.25 * scale,
                                                                                 rel=1e-12)
     # the Stokes part is the closed flume's profile plus Q / d
-    stokes = quad(lambda mu: float(tool.stokes_closed(mu, k, d, a, OMEGA)) * d
-                  + tool.stokes_transport(k, d, a, OMEGA), 0.0, 1.0)[0]
-    assert stokes == pytest.approx(tool.stokes_transport(k, d, a, OMEGA), rel=1e-9)
+    stokes = quad(lambda mu: float(drift.stokes_closed(mu, k, d, a, OMEGA)) * d
+                  + drift.stokes_transport(k, d, a, OMEGA), 0.0, 1.0)[0]
+    assert stokes == pytest.approx(drift.stokes_transport(k, d, a, OMEGA), rel=1e-9)
 
 
 def test_drift_recovers_a_known_profile_through_the_orbits() -> None:
@@ -60,8 +54,8 @@ def test_drift_recovers_a_known_profile_through_the_orbits() -> None:
 
     start, end = position(0.0), position(elapsed)
     area = np.full(x0.size, 1e-4)
-    prof, net = tool.drift(start, z0, end, area, elapsed, np.zeros(x0.size), d, 0.6, 0.15)
-    mids = 0.5 * (np.array(tool.BINS[:-1]) + np.array(tool.BINS[1:]))
+    prof, net = drift.drift(start, z0, end, area, elapsed, np.zeros(x0.size), d, 0.6, 0.15)
+    mids = 0.5 * (np.array(drift.BINS[:-1]) + np.array(drift.BINS[1:]))
     expect = 0.004 * (2.0 * mids - 1.0)
     inside = mids < 1.0  # the last bin (above the still level) has no particles here
     assert np.all(np.isnan(prof[~inside]))
