@@ -109,9 +109,9 @@ STILL_TANK_PROBES = [(0.3, 0.05), (0.3, 0.1), (0.3, 0.15), (0.3, 0.2), (0.0, 0.1
 
 @pytest.fixture(scope="session")
 def still_tank_run():
-    """cases/still_tank as shipped (dx = 0.02 m, 2 s) with STILL_TANK_PROBES. Shared by the
-    hydrostatics tests: read it, do not change it."""
-    from pywrap import sph
+    """cases/still_tank as shipped (dx = 0.02 m, 2 s) with the validation's probes
+    (validation_cases.TANK_PROBES: STILL_TANK_PROBES first). Shared by the hydrostatics
+    tests: read it, do not change it."""
+    import validation_cases
 
-    probes = [c for p in STILL_TANK_PROBES for c in p]
-    return sph.run("still_tank", {"output.probes": probes}, t_end=2.0, progress=False)
+    return validation_cases.still_tank()

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import validation_cases
 from conftest import read_csv
 
 from pywrap import boussinesq as pb
@@ -23,38 +24,23 @@ DATA = Path(__file__).parent / "data"
 
 @pytest.fixture(scope="module")
 def hansen_svendsen():
-    ds = pb.run("hansen_svendsen_031041")
-    lab = read_csv(DATA / "hansen_svendsen_1979_case031041_H_setup.csv")
-    eta = ds.eta.sel(time=slice(40.0, None))
-    h = window_heights(eta.time.values, eta.values, 3.33)
-    mwl = eta.mean("time").values
-    x = ds.x.values
-    return x, h, mwl, lab
+    return validation_cases.bous_hansen_svendsen()
 
 
 def test_hansen_svendsen_wave_height_rms_within_10_percent(hansen_svendsen) -> None:
-    x, h, _, lab = hansen_svendsen
-    h0 = lab["H_m"][0]
-    model = np.interp(lab["x_m"], x, h)
-    rms = np.sqrt(np.mean((model - lab["H_m"]) ** 2))
-    assert rms <= 0.10 * h0
+    check = hansen_svendsen.check("RMS H error over H0")
+    assert check.value <= check.bound
 
 
 def test_hansen_svendsen_breaking_point_within_one_wavelength(hansen_svendsen) -> None:
-    x, h, _, lab = hansen_svendsen
-    omega = 2 * np.pi / 3.33
-    k = pb.fortran_api().wavenumber(omega, 0.36, 9.81, -0.531)[0]
-    wavelength = 2 * np.pi / k  # offshore wavelength, about 5.9 m
-    on_slope = (x > 0.0) & (x < lab["x_m"].max())
-    x_model = x[on_slope][np.argmax(h[on_slope])]
-    x_lab = lab["x_m"][np.argmax(lab["H_m"])]
-    assert abs(x_model - x_lab) < wavelength
+    check = hansen_svendsen.check("breaking point")  # bound: the offshore wavelength, 5.9 m
+    assert abs(check.value) < check.bound
 
 
 def test_hansen_svendsen_set_down_then_set_up(hansen_svendsen) -> None:
     # Longuet-Higgins & Stewart (1964): the mean level falls seaward of breaking
     # and rises shoreward of it; the lab shows -1.7 mm and then +2.1 mm.
-    x, h, mwl, lab = hansen_svendsen
+    x, mwl, lab = (hansen_svendsen.data[k] for k in ("x", "mwl", "lab"))
     model = np.interp(lab["x_m"], x, mwl)
     i_break = int(np.argmax(lab["H_m"]))
     assert model[: i_break + 1].min() < -0.5e-3
@@ -64,13 +50,10 @@ def test_hansen_svendsen_set_down_then_set_up(hansen_svendsen) -> None:
 
 
 def test_synolakis_maximum_runup_within_10_percent() -> None:
-    ref = read_csv(DATA / "synolakis_bp1_analytical_profiles_Hd0.019.csv")
-    on_land = ref["x_over_d"] < 0
-    r_ref = np.nanmax(np.column_stack([v[on_land] for k, v in ref.items() if k != "x_over_d"]))
-    assert r_ref == pytest.approx(0.0909, abs=1e-4)
-    ds = pb.run("synolakis_runup")
-    r_model = float(ds.shoreline_elevation.max()) / 1.0  # d = 1 m in the case
-    assert r_model == pytest.approx(r_ref, rel=0.10)
+    case = validation_cases.bous_synolakis()
+    assert case.data["r_ref"] == pytest.approx(0.0909, abs=1e-4)
+    check = case.checks[0]
+    assert abs(check.value) <= check.bound
 
 
 def _lab_runup_law() -> tuple[float, float, float]:

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from bous_helpers import crest, flat_setup, trapezoid_volume
+import validation_cases
+from bous_helpers import flat_setup, trapezoid_volume
 
 from pywrap import boussinesq as pb
 
@@ -21,11 +22,8 @@ DATA = Path(__file__).parent / "data"
 
 
 def test_model_dispersion_within_2_percent_of_airy_for_kd_up_to_3() -> None:
-    api = pb.fortran_api()
-    for kd in np.linspace(0.05, 3.0, 60):
-        omega = api.dispersion_frequency(kd, 1.0, G, BETA)
-        airy = np.sqrt(G * kd * np.tanh(kd))
-        assert omega / airy == pytest.approx(1.0, abs=0.02), kd
+    check = validation_cases.bous_dispersion().checks[0]  # the largest over 60 kd up to 3
+    assert check.value <= check.bound
 
 
 @pytest.mark.parametrize("kd", [0.3, 1.0, 3.0])
@@ -82,20 +80,11 @@ def test_solitary_initial_condition_matches_tabulated_wei_kirby() -> None:
 def test_solitary_wave_keeps_speed_and_height(nonlinear: bool) -> None:
     # a0/h = 0.1 travels about 30 depths: speed within 1 %, height within 2 %
     # of the Wei & Kirby (1995) solution (exact for the weakly nonlinear model).
-    h, a0 = 1.0, 0.1
-    setup, state = flat_setup(60.0, 0.1, h, time={"dt": 0.01, "t_end": 9.0},
-                              physics={"nonlinear": nonlinear})
-    eta, u, c, ierr, _ = pb.fortran_api().solitary_setup(setup.x, h, G, BETA, a0, 10.0)
-    state.eta[:] = eta
-    state.u[:] = u
-    x0, _ = crest(setup.x, state.eta)
-    pb.advance(setup, state, 1.0)
-    xa, _ = crest(setup.x, state.eta)
-    pb.advance(setup, state, 9.0)
-    xb, hb = crest(setup.x, state.eta)
-    assert (xb - x0) / h > 20
-    assert (xb - xa) / 8.0 / c == pytest.approx(1.0, abs=0.01)
-    assert hb / a0 == pytest.approx(1.0, abs=0.02)
+    case = validation_cases.bous_solitary(nonlinear)
+    assert case.check("travel in depths").value > 20
+    for name in ("crest speed", "crest height"):
+        check = case.check(name)
+        assert abs(check.value) <= check.bound, (name, check.text)
 
 
 def test_closed_basin_conserves_volume() -> None:

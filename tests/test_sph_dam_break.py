@@ -10,30 +10,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import DATA, read_csv, surge_front
-
-from pywrap import sph
-
-L = 0.25  # column width of cases/dam_break
-G = 9.81
-FILES = ["koshizuka_oka_1996_surge_front.csv", "martin_moyce_1952_surge_front_a2.25in.csv",
-         "martin_moyce_1952_surge_front_a1.125in.csv"]
+import validation_cases
 
 
 @pytest.fixture(scope="module")
 def dam_break():
-    return sph.run("dam_break", t_end=0.3, progress=False)
+    return validation_cases.sph_dam_break_front()
 
 
-@pytest.mark.parametrize("name", FILES)
+@pytest.mark.parametrize("name", validation_cases.DAM_BREAK_FILES)
 def test_surge_front(dam_break, name: str) -> None:
-    t_data, z_data = read_csv(DATA / name).values()
-    T = dam_break.time.values * np.sqrt(2 * G / L)
-    Z = surge_front(dam_break, 0.01) / L
-    sel = (t_data > 0.0) & (t_data <= 2.5)
-    assert sel.sum() >= 3
-    model = np.interp(t_data[sel], T, Z)
-    err = (model - z_data[sel]) / z_data[sel]
+    _, _, err = dam_break.data["lab"][name]
+    assert err.size >= 3
     print(name, "front errors (%):", np.round(100 * err, 1))
-    assert np.max(np.abs(err)) < 0.10
-    assert int(dam_break.removed[-1]) == 0
+    check = dam_break.checks[validation_cases.DAM_BREAK_FILES.index(name)]
+    assert check.value < check.bound
+    assert int(dam_break.data["ds"].removed[-1]) == 0

@@ -8,42 +8,40 @@ in its header) for the impact time on the downstream wall.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+import validation_cases
 from conftest import STILL_TANK_PROBES
 
 from pywrap import sph
 from pywrap.__main__ import main
 from pywrap.errors import CaseError
 
-DATA = Path(__file__).parent / "data"
-G, RHO0 = 9.81, 1000.0
-D_TANK = 0.3  # still_tank: water 0.3 m deep (top of the particle lattice)
+RHO0 = 1000.0
 
 
 def test_hydrostatic_pressure_at_probes(still_tank_run) -> None:
     """still_tank (dx = 0.02 m, 2 s): the probe pressure, averaged over the second second
     (the acoustic ringing of the start), is rho0 g (d - z) within 1 %, in the middle of the
     tank and on its side wall (where only half the kernel holds fluid: Shepard-normalised),
-    from 0.1 m (about 4h) below the surface down (measured -0.6 to +0.5 %). Nearer the
-    surface the absolute error stays as small (6 Pa at z = 0.24 m, 0.2 % of rho0 g d) but is
-    -1.04 % of the small local pressure; within 2h of it the kernel reaches into the air."""
+    from 0.1 m (about 4h) below the surface down, at these probes and at the column of
+    validation_cases.TANK_PROBES (measured -0.76 to +0.29 %, the lowest 2 cm above the bed).
+    Nearer the surface the absolute error stays as small (6 Pa at z = 0.24 m, 0.2 % of
+    rho0 g d) but is -1.09 % of the small local pressure; within 2h of it the kernel reaches
+    into the air."""
     pts = STILL_TANK_PROBES  # four in the middle, one on the side wall, one in the air
     ds = still_tank_run
+    check = validation_cases.sph_hydrostatic(ds).checks[0]  # every probe 4h or more deep
+    print(f"hydrostatic probes: {check.quantity} {check.text}")
+    assert check.value < check.bound
     late = ds.time_probe.values >= 1.0
-    for i, (x, z) in enumerate(pts[:-1]):
-        p = float(np.mean(ds.p_probe.values[i, late]))
-        expected = RHO0 * G * (D_TANK - z)
-        print(f"probe ({x}, {z}): p = {p:.1f} Pa, rho0 g (d - z) = {expected:.1f} Pa")
-        assert abs(p / expected - 1) < 0.01
+    for i in range(len(pts) - 1):
         assert abs(float(np.mean(ds.u_probe.values[i, late]))) < 0.01  # at rest, m/s
         rho = float(np.mean(ds.rho_probe.values[i, late]))
         assert abs(rho - RHO0) < 0.02 * RHO0  # Tait: 1 % compression per 0.45 m at coef 10
     # a probe in the air above the water: no fluid within the kernel support
-    assert np.all(ds.kernel_sum_probe.values[-1] == 0.0)
-    assert np.all(np.isnan(ds.p_probe.values[-1]))
+    assert np.all(ds.kernel_sum_probe.values[len(pts) - 1] == 0.0)
+    assert np.all(np.isnan(ds.p_probe.values[len(pts) - 1]))
     # a probe in the fluid has the kernel sum of a full support, a wall probe about half
     assert abs(float(ds.kernel_sum_probe.values[2, -1]) - 1.0) < 0.03
     assert 0.4 < float(ds.kernel_sum_probe.values[4, -1]) < 0.6
@@ -84,16 +82,6 @@ def test_bad_probes_are_refused(override, word, tmp_path, capsys) -> None:
     assert not out.exists()
 
 
-def _first_crossing(t: np.ndarray, p: np.ndarray, level: float) -> float:
-    """Time at which p first rises through level (linear between samples)."""
-    p = np.nan_to_num(p)  # NaN: no fluid at the probe yet
-    i = int(np.argmax(p >= level))
-    assert p[i] >= level, "the level is never reached"
-    if i == 0:
-        return float(t[0])
-    return float(t[i - 1] + (level - p[i - 1]) * (t[i] - t[i - 1]) / (p[i] - p[i - 1]))
-
-
 @pytest.mark.slow
 def test_dam_break_impact_on_the_downstream_wall() -> None:
     """The dam_break case in Buchner's (2002) set-up (H = 0.6 m, column 2H, tank 5.366H),
@@ -105,22 +93,11 @@ def test_dam_break_impact_on_the_downstream_wall() -> None:
     (+11.6 %); with only the tensile correction off +6.6 %, XSPH without wall particles
     +8.5 %, the single-evaluation symplectic step +7.8 %; at dx = H/30 later still. A probe
     off the wall, or alpha = 0.3 at H/60 (a run-up without impact), never crosses 0.1."""
-    H, dx = 0.6, 0.0125
-    z_p1 = 0.1555
-    over = {"domain": {"xmax": 3.22, "zmax": 1.0, "dx": dx, "h": 1.3 * dx},
-            "geometry": {"fluid_x1": [2 * H], "fluid_z1": [H]},
-            "physics": {"alpha_visc": 0.1},
-            "output": {"t_end": 0.75, "dt_out": 0.05, "probes": [3.22, z_p1],
-                       "dt_probe": 0.0025}}
-    ds = sph.run("dam_break", over, progress=False)
-    lines = [ln for ln in (DATA / "buchner_2002_dam_break_wall_pressure_P1.csv").read_text()
-             .splitlines() if ln and not ln.startswith("#")]
-    lab = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    t_lab = _first_crossing(lab[:, 0], lab[:, 1], 0.1)
-    t_model = _first_crossing(ds.time_probe.values * np.sqrt(G / H),
-                              ds.p_probe.values[0] / (RHO0 * G * H), 0.1)
-    print(f"impact t (g/H)^0.5: model {t_model:.3f}, Buchner (2002) {t_lab:.3f}")
-    assert abs(t_model / t_lab - 1) < 0.15
+    case = validation_cases.sph_wall_impact()
+    check = case.checks[0]
+    print(f"impact t (g/H)^0.5: model vs Buchner (2002) {check.text}")
+    assert abs(check.value) < check.bound
+    ds = case.data["ds"]
     assert int(ds.removed[-1]) == 0
 
 
