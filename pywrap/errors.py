@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import importlib
+from types import ModuleType
+
 
 class PywrapError(Exception):
     """Base class of every error pywrap raises on purpose."""
@@ -13,6 +16,20 @@ class CaseError(PywrapError, ValueError):
 
 class SolverError(PywrapError, RuntimeError):
     """A solver stopped: unstable, not converged, non-finite or unphysical state."""
+
+
+class MissingExtraError(PywrapError, ImportError):
+    """A feature's optional dependency (an extra of the distribution) is not installed."""
+
+
+def require(module: str, extra: str, feature: str) -> ModuleType:
+    """Import `module`, an optional dependency of `feature`, or raise MissingExtraError with
+    the one line that says how to install it (the distribution's `extra`)."""
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingExtraError(f"{feature} needs {module}, which is not installed: "
+                                f"pip install 'pywrap-waves[{extra}]'") from None
 
 
 class DiskFullError(PywrapError, OSError):

@@ -23,22 +23,21 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from types import ModuleType
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import xarray as xr
 
 from .. import io as pio
-from ..errors import CaseError
+from ..errors import CaseError, require
 
 SPH_FIELDS = ("u", "w", "rho", "p", "kind", "surface")
 BOUS_COLUMN_FIELDS = ("eta", "u", "breaking", "wet", "nu_breaking")
 
 
-def _meshio():
-    import meshio
-
-    return meshio
+def _meshio() -> ModuleType:
+    return require("meshio", "vtk", "export-vtk")
 
 
 def write_pvd(path: Path, files: Sequence[str], times: Sequence[float]) -> Path:
@@ -136,6 +135,7 @@ def export(run_dir: str | os.PathLike[str], out: str | os.PathLike[str] | None =
            models: Sequence[str] = ("sph", "boussinesq"),
            progress: Callable[[str, int, int], None] | None = None) -> list[Path]:
     """Export the models' results found in run_dir; returns the .pvd files written."""
+    _meshio()  # refused before anything is read or written
     run = Path(run_dir)
     found = [m for m in models if os.path.lexists(run / f"{m}.nc")]
     if not found:

@@ -74,6 +74,7 @@ def run_design(d: Design, out: str | os.PathLike[str], scheduler: str | None = N
     """run() of a design plan() made."""
     from ..errors import RunInterruptedError
 
+    engine.require_distributed()
     if scheduler is None:
         engine.check_workers(workers, threads_per_run)
     else:

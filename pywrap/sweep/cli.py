@@ -36,6 +36,7 @@ class Log:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .. import sweep
 
+    sweep.engine.require_distributed()  # before anything is validated or written
     out = Path(args.out) if args.out else Path("runs") / (
         f"sweep-{Path(args.case).name}-{datetime.now():%Y%m%d-%H%M%S}")
     if args.scheduler is None:  # refused before anything is validated or written

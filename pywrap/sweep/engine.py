@@ -34,7 +34,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
-from ..errors import CaseError
+from ..errors import CaseError, require
 from ..runtime.progress import CountBar
 from ..runtime.runfolder import hold, read_status
 from ..runtime.session import stop_on_signals
@@ -203,9 +203,15 @@ _HOST = re.compile(r"^(\[[0-9A-Fa-f:.]+\]|[0-9A-Fa-f:]*:[0-9A-Fa-f:.]+|[A-Za-z0-
                    r"([A-Za-z0-9.-]*[A-Za-z0-9])?)$")  # a name, IPv4, IPv6
 
 
+def require_distributed() -> None:
+    """MissingExtraError (its one line names the extra) where Dask distributed is missing."""
+    require("distributed", "sweep", "sweep")
+
+
 def check_scheduler(address: str) -> str:
     """A Dask scheduler address as distributed reads it (scheme://host:port, or host:port
     for tcp); CaseError naming --scheduler for one it cannot connect to at all."""
+    require_distributed()
     from distributed.comm.addressing import parse_address, parse_host_port
 
     allowed = "allowed tcp://host:port (or host:port, tls://host:port)"
@@ -230,6 +236,7 @@ def connect(scheduler: str | None = None, workers: int | None = None,
     """A dask.distributed Client: of the scheduler at that address, or of a LocalCluster of
     `workers` single-thread workers in this process (each runs one member process at a
     time, so they need no processes of their own)."""
+    require_distributed()
     from distributed import Client, LocalCluster
 
     if scheduler:
