@@ -15,6 +15,7 @@ are replaced by a tripwire that fails the test.
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import random
@@ -406,6 +407,19 @@ SECOND = _second_round()
 INPUTS = _generate() + SECOND
 
 
+def _made_once(make: Callable[..., Path]) -> Callable[..., Path]:
+    """A World method that makes the files of an input once: later calls with the same
+    arguments return the path made first, and protected() knows every path made."""
+    @functools.wraps(make)
+    def once(self: World, *args: str) -> Path:
+        key = (make.__name__, *args)
+        if key not in self._built:
+            self._built[key] = make(self, *args)
+        return self._built[key]
+
+    return once
+
+
 class World:
     """The files the fuzz inputs point at, made once per module under tmp."""
 
@@ -420,7 +434,7 @@ class World:
             (self.earlier / name).write_bytes(data)
         self.plain_file = tmp / "plain.txt"
         self.plain_file.write_text("a file, not a folder")
-        self._built: dict[str, Path] = {}
+        self._built: dict[tuple, Path] = {}  # by (method, arguments): _made_once
 
     def protected(self, args: list[str] | None = None) -> list[Path]:
         """The files an input must leave unchanged: the earlier run, the damaged cases and
@@ -430,10 +444,8 @@ class World:
             built = [b for b in built if any(a.startswith(str(b)) for a in args)]
         return [self.earlier, self.plain_file.parent / "cases", *built]
 
+    @_made_once
     def case(self, model: str, damage: str) -> Path:
-        key = f"case {model} {damage}"
-        if key in self._built:
-            return self._built[key]
         name = "plane_beach" if model == "boussinesq" else "still_tank"
         folder = self.tmp / "cases" / f"{model}-{damage.replace(' ', '_')}"
         shutil.copytree(cases.find_case(name).folder, folder)
@@ -469,13 +481,10 @@ class World:
                                           count=1).encode(),
         }
         path.write_bytes(edits[damage]())
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def depth_case(self, damage: str) -> Path:
-        key = f"depth {damage}"
-        if key in self._built:
-            return self._built[key]
         folder = self.tmp / "depth" / damage.replace(" ", "_")
         shutil.copytree(cases.find_case("plane_beach").folder, folder)
         text = {"one column": "-4.0\n3.75\n", "nan depth": "-4.0 nan\n3.75 0.1\n",
@@ -486,13 +495,10 @@ class World:
             path.write_bytes("# profondeur \u00e9\n-4.0 0.18\n3.75 0.1\n".encode("latin-1"))
         else:
             path.write_text(text[damage])
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def run_folder(self, damage: str) -> Path:
-        key = f"status {damage}"
-        if key in self._built:
-            return self._built[key]
         folder = self.tmp / "runs" / damage.replace(" ", "_")
         folder.mkdir(parents=True)
         good = {"format": "pywrap-status", "version": 1, "run_id": "0" * 32,
@@ -544,13 +550,10 @@ class World:
             special[damage]()
         else:
             path.write_text("{not json" if status == "not json" else json.dumps(status))
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def nc(self, damage: str) -> Path:
-        key = f"nc {damage}"
-        if key in self._built:
-            return self._built[key]
         folder = self.tmp / "nc" / damage.replace(" ", "_")
         folder.mkdir(parents=True)
         bous_nc = folder / "boussinesq.nc"
@@ -579,26 +582,21 @@ class World:
                 ds = ds.load()
             ds = ds.drop_vars(["eta"]) if damage == "no eta" else ds.isel(time=slice(0, 0))
             ds.to_netcdf(sph_nc)
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def target(self, name: str) -> Path:
         """A run-both folder in which a file the comparison writes is a folder."""
-        key = f"target {name}"
-        if key not in self._built:
-            folder = self.tmp / "targets" / name
-            shutil.copytree(self.nc("ok"), folder)
-            (folder / name).unlink(missing_ok=True)
-            (folder / name).mkdir()
-            self._built[key] = folder
-        return self._built[key]
+        folder = self.tmp / "targets" / name
+        shutil.copytree(self.nc("ok"), folder)
+        (folder / name).unlink(missing_ok=True)
+        (folder / name).mkdir()
+        return folder
 
+    @_made_once
     def checkpointed(self, model: str, damage: str) -> Path:
         """A run folder of a short checkpointed run of model whose every checkpoint has
         the damage."""
-        key = f"checkpoint {model} {damage}"
-        if key in self._built:
-            return self._built[key]
         base = self.tmp / "ckpt-base" / model
         if not base.is_dir():
             args = (["run-boussinesq"] if model == "boussinesq" else
@@ -611,15 +609,12 @@ class World:
         shutil.copytree(base, folder)
         for path in checkpoint.paths(folder, model):
             _damage_checkpoint(path, model, damage)
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def special_case(self, what: str, kind: str) -> Path:
         """A case folder whose namelist (what: a model) or bathymetry file (what: depth) is
         a FIFO, a link to /dev/zero, a folder, NUL bytes or too large to be one."""
-        key = f"special {what} {kind}"
-        if key in self._built:
-            return self._built[key]
         folder = self.tmp / "special" / f"{what}-{kind.replace(' ', '_').replace('/', '')}"
         shutil.copytree(cases.find_case("still_tank" if what == "sph" else "plane_beach")
                         .folder, folder)
@@ -636,24 +631,19 @@ class World:
         else:  # too large: a sparse file beyond the readers' bound
             with path.open("wb") as f:
                 f.truncate(80 << 20)
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def without(self, model: str) -> Path:
         """plane_beach without the namelists of model."""
-        key = f"without {model}"
-        if key not in self._built:
-            folder = self.tmp / "without" / model
-            shutil.copytree(cases.find_case("plane_beach").folder, folder)
-            for p in folder.glob(f"{model}*.nml"):
-                p.unlink()
-            self._built[key] = folder
-        return self._built[key]
+        folder = self.tmp / "without" / model
+        shutil.copytree(cases.find_case("plane_beach").folder, folder)
+        for p in folder.glob(f"{model}*.nml"):
+            p.unlink()
+        return folder
 
+    @_made_once
     def sweep_out(self, where: str) -> Path:
-        key = f"sweep out {where}"
-        if key in self._built:
-            return self._built[key]
         if where == "a file":
             return self.plain_file
         if where == "under a file":
@@ -668,14 +658,11 @@ class World:
             design.record(folder, design.Design("plane_beach", "boussinesq",
                                                 [design.Vary("wavemaker.height",
                                                              ("0.05", "0.06"))]))
-        self._built[key] = folder
         return folder
 
+    @_made_once
     def sweep_folder(self, damage: str) -> Path:
         """A folder given to plot-sweep."""
-        key = f"sweep folder {damage}"
-        if key in self._built:
-            return self._built[key]
         if damage == "missing":
             return self.tmp / "no-sweep-here"
         if damage == "not a sweep folder":
@@ -694,7 +681,6 @@ class World:
                        attrs={"sweep_keys": "wavemaker_height"}).to_netcdf(path)
         else:  # sweep.nc empty
             path.write_bytes(b"")
-        self._built[key] = folder
         return folder
 
     def _results(self, bous_nc: Path, sph_nc: Path) -> None:
