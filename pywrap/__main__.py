@@ -90,7 +90,8 @@ def _add_run_both(sub: Sub) -> None:
     _add_run_args(p, "override model.group.key=value, model = "
                   f"{' or '.join(registry.PAIR)} (repeatable)")
     p.add_argument("--times", type=arguments.time, nargs="+", default=None, metavar="T",
-                   help="comparison times in s (default the paper's 28.0 28.7 29.4)")
+                   help="comparison times in s (default the paper's 28.0 28.7 29.4; an "
+                   "irregular sea: its last peak period)")
     p.add_argument("--no-match", action="store_true",
                    help=f"run the case's own {SOURCE} source instead of the incident wave "
                    f"matched to the {PADDLE} paddle at x = 0.5 m")
@@ -126,7 +127,8 @@ def _add_compare_and_plot(sub: Sub) -> None:
     p = sub.add_parser("compare", help="redo comparison.nc of a run-both folder")
     p.add_argument("dir", help="a folder written by run-both")
     p.add_argument("--times", type=arguments.time, nargs="+", default=None, metavar="T",
-                   help="comparison times in s (default the paper's)")
+                   help="comparison times in s (default the paper's; an irregular sea: its "
+                   "last peak period)")
     _handler(p, lambda a: pipeline.compare(a.dir, a.times))
     p = sub.add_parser("plot", help="redraw the figures of a run-both folder")
     p.add_argument("dir", help="a folder written by run-both")

@@ -185,35 +185,47 @@ def _check_times(times: Sequence[float] | None, t_end: float) -> None:
 
 
 def _compare(out: Path, times: Sequence[float] | None, say) -> tuple:
-    """Read a run folder, write comparison.nc and print the metric table."""
+    """Read a run folder, write comparison.nc and print its table: the metric table of a
+    regular wave, the windows and statistics of an irregular sea."""
     from .analysis import compare as cmp_mod
+    from .analysis import sea
 
     bous, sph = _read_pair(out)
     if times is not None:
         _check_times(times, float(min(bous.time.values[-1], sph.time.values[-1])))
-    cmp = _checked(lambda: cmp_mod.compare(bous, sph, times or cmp_mod.PAPER_TIMES,
-                                           match=matching.read(out)), out)
-    sea_stats = _sea_statistics(bous, sph, cmp, out)
+    irregular = _checked(lambda: sea.is_irregular(bous) and sea.is_irregular(sph), out)
+    times = times or _default_times(bous, sph, irregular, out)
+    cmp = _checked(lambda: cmp_mod.compare(bous, sph, times, match=matching.read(out)), out)
+    sea_stats = _sea_statistics(bous, sph, cmp, out) if irregular else None
     if sea_stats is not None:
         cmp = cmp.merge(sea_stats)
         cmp.attrs.update(sea_stats.attrs)
     path = pio.write_netcdf(cmp, out / "comparison.nc", single_snapshots=False)
-    say(cmp_mod.metrics_table(cmp))
-    if sea_stats is not None:
-        from .analysis import sea
-
+    if sea_stats is None:
+        say(cmp_mod.metrics_table(cmp))
+    else:
+        say(sea.sea_summary(cmp))
         say(sea.sea_table(sea_stats))
     say(f"comparison: wrote {path}")
     return bous, sph, cmp
 
 
-def _sea_statistics(bous: Any, sph: Any, cmp: Any, out: Path) -> Any:
-    """The irregular-sea statistics of both models (pywrap.analysis.sea), None for a
-    regular run."""
+def _default_times(bous: Any, sph: Any, irregular: bool, out: Path) -> Sequence[float]:
+    """The compared snapshot times when none are asked for: the paper's for its regular
+    wave; for an irregular sea, where those times mean nothing, its last peak period
+    (pywrap.analysis.sea.snapshot_times, inside both runs)."""
+    from .analysis import compare as cmp_mod
     from .analysis import sea
 
-    if not (sea.is_irregular(bous) and sea.is_irregular(sph)):
-        return None
+    if not irregular:
+        return cmp_mod.PAPER_TIMES
+    return _checked(lambda: sea.snapshot_times(bous, sph), out)
+
+
+def _sea_statistics(bous: Any, sph: Any, cmp: Any, out: Path) -> Any:
+    """The irregular-sea statistics of both models (pywrap.analysis.sea)."""
+    from .analysis import sea
+
     return _checked(lambda: sea.sea_comparison(bous, sph, cmp), out)
 
 
@@ -722,8 +734,11 @@ def plot(out: str | os.PathLike[str], say: Say = print) -> list[Path]:
         cmp = pio.read_netcdf(folder / "comparison.nc")
     else:
         from .analysis import compare as cmp_mod
+        from .analysis import sea
 
-        cmp = _checked(lambda: cmp_mod.compare(bous, sph, match=matching.read(folder)),
+        irregular = _checked(lambda: sea.is_irregular(bous) and sea.is_irregular(sph), folder)
+        times = _default_times(bous, sph, irregular, folder)
+        cmp = _checked(lambda: cmp_mod.compare(bous, sph, times, match=matching.read(folder)),
                        folder)
     with hold(folder):  # not while a run writes the folder
         figures = _figures(bous, sph, cmp, folder)

@@ -103,6 +103,62 @@ def test_r2_is_the_two_percent_exceedance_of_the_swash_maxima() -> None:
     assert st.r2 > np.quantile(z, 0.98) * 1.3  # the samples' quantile is far lower
 
 
+def _random_swash(rng: np.random.Generator, n_cycles: int, r_rms: float, offset: float,
+                  dt: float, noise: float) -> tuple[np.ndarray, np.ndarray]:
+    """A shoreline series of n_cycles swash cycles, each a half-cosine rise from a trough
+    of -U(5, 15) mm to a crest offset + Rayleigh (rms r_rms) and a half-cosine fall, rise
+    and fall times U(0.4, 0.9) s, sampled every dt from a random origin with white noise:
+    (z, the crests). Every crest is above the series' mean and every trough below, so each
+    cycle crosses the mean upward once."""
+    crest = offset + rng.rayleigh(r_rms / math.sqrt(2.0), n_cycles)  # rms of rayleigh(s): s sqrt 2
+    trough = -rng.uniform(0.005, 0.015, n_cycles + 1)
+    values = np.empty(2 * n_cycles + 1)
+    values[0::2], values[1::2] = trough, crest
+    times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.4, 0.9, 2 * n_cycles))])
+    t = np.arange(rng.uniform(0.0, dt), times[-1], dt)
+    k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 2)
+    s = (t - times[k]) / (times[k + 1] - times[k])
+    z = values[k] + (values[k + 1] - values[k]) * 0.5 * (1.0 - np.cos(math.pi * s))
+    return z + rng.normal(0.0, noise, t.size), crest
+
+
+def test_r2_of_rayleigh_swash_maxima_against_their_distribution() -> None:
+    """5000 swash cycles whose maxima are offset A = 5 mm plus a Rayleigh variable of rms
+    Rrms = 10 mm, P(R > A + r) = exp(-(r / Rrms)^2): R2 % = A + Rrms sqrt(-ln 0.02) =
+    24.78 mm. Sampled at dt = 0.05 s (1/8 to 1/18 of a rise) from a random origin, with
+    noise of 0.1 mm. The events are the 4999 whole cycles (the last crest follows the last
+    up-crossing); R2 % is within 1.5 % of the 0.98 quantile of their true crests (the
+    nearest sample lies up to dt/2 from a crest: at most 1.3 % of R2 % lower; noise raises
+    a maximum by about 0.1 mm) and, with it, within three standard errors of the quantile
+    of 4999 draws, sqrt(p (1 - p) / N) / f(R2 %), of the distribution's value."""
+    rng = np.random.default_rng(2006)
+    a, r_rms, n = 0.005, 0.010, 5000
+    z, crest = _random_swash(rng, n, r_rms, a, 0.05, 1e-4)
+    st = shoreline.runup_statistics(z)
+    assert st.n_swash == n - 1
+    assert shoreline.swash_events(z).size == n - 1
+    assert st.r2 == pytest.approx(np.quantile(crest[:-1], 0.98), rel=0.015)
+    r2 = a + r_rms * math.sqrt(-math.log(0.02))
+    assert r2 == pytest.approx(0.024779, rel=1e-4)
+    pdf = 2.0 * (r2 - a) / r_rms**2 * 0.02  # Rayleigh density at R2 %
+    se = math.sqrt(0.02 * 0.98 / (n - 1)) / pdf  # 0.25 mm
+    assert st.r2 == pytest.approx(r2, abs=3.0 * se + 0.015 * r2)
+    assert st.runup == pytest.approx(crest.max(), abs=5e-4)
+
+
+def test_a_series_without_two_up_crossings_holds_no_swash_event() -> None:
+    """A shoreline that rises once and stays up (water held to the top of the grid) crosses
+    its mean upward once: no whole swash event, n_swash 0; its maximum stands as the
+    run-up, and as R2 % (swash_maxima falls back on it, as one regular period reads)."""
+    t = np.arange(0.0, 60.0, 0.05)
+    z = np.where(t < 14.3, 0.004 * np.sin(2 * math.pi * t / 1.4) - 0.01, 0.0238)
+    st = shoreline.runup_statistics(z)
+    assert st.n_swash == 0
+    assert shoreline.swash_events(z).size == 0
+    assert st.runup == pytest.approx(0.0238, abs=1e-12)
+    assert st.r2 == pytest.approx(0.0238, abs=1e-12)
+
+
 @pytest.mark.slow
 def test_boussinesq_runup_against_synolakis_analytic() -> None:
     """The comparison's shoreline read on the Boussinesq snapshots of synolakis_runup (H/d =

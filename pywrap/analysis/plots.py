@@ -71,7 +71,9 @@ def fig8_snapshots(bous: xr.Dataset, sph: xr.Dataset, cmp: xr.Dataset, path: Pat
     top = float(np.nanmax(np.abs(cmp.eta.values))) if np.isfinite(cmp.eta.values).any() else 0.02
     axes[0, 0].set_ylim(float(bed.min()) - 0.03, 3.0 * top + 0.02)
     fig.colorbar(sc, ax=axes[:, 0].tolist(), label="SPH particle speed (m/s)", shrink=0.8)
-    fig.suptitle("Regular waves on a plane beach (paper Fig. 8)")
+    tp = cmp.attrs.get("sea_peak_period")
+    fig.suptitle("Regular waves on a plane beach (paper Fig. 8)" if tp is None else
+                 f"An irregular sea on a plane beach (peak period {tp:g} s): snapshots")
     return _save(fig, path)
 
 

@@ -16,11 +16,20 @@ near the shore).
 
 Run-up: the comparison's shoreline elevation series (comparison.nc's
 ``shoreline_elevation``, above each model's still shoreline, one definition for both
-models: pywrap.analysis.shoreline) and its run-up statistics over each window: its maxima
-between successive up-crossings of its mean are the run-up events; R2 % is the level 2 %
-of them exceed (their 0.98 quantile; with N events its resolution is about 1/N of the
-distribution), R_max the highest, with the mean (set-up at the shoreline) and the number
-of events.
+models: pywrap.analysis.shoreline; the Boussinesq 'own' window from the same shoreline on
+its own snapshots, ``own_shoreline``) and its run-up statistics over each window: its maxima
+between successive up-crossings of its mean are the run-up events (one per swash event, the
+parts before the first and after the last up-crossing left out); R2 % is the level 2 % of
+them exceed (their 0.98 quantile), R_max the highest, with the mean (set-up at the
+shoreline) and the number of events R2 % rests on. With fewer than
+shoreline.R2_MIN_EVENTS (50) events 2 % of them is less than one event: R2 % is then NaN
+and the table prints "n/a (N events, need 50)" (R_max and the mean stand).
+
+Printed (``sea_summary`` and ``sea_table``, in place of the regular-wave table, whose
+phase-averaged metrics read a random sea as a wave of the peak period): the windows, the
+snapshot times (``snapshot_times``: the last peak period of the common record, not the
+paper's times for its regular wave), the still levels, the statistics at the gauges and the
+run-up of both windows.
 """
 
 from __future__ import annotations
@@ -94,14 +103,16 @@ def runup_statistics(t: np.ndarray, z: np.ndarray, t_start: float = -math.inf,
                      t_end: float = math.inf) -> dict[str, float]:
     """R2 %, R_max, the mean and the number of run-up events of a shoreline-elevation
     series over [t_start, t_end]: pywrap.analysis.shoreline's run-up statistics (the swash
-    maxima between up-crossings of the mean, their 0.98 quantile) on the window."""
+    maxima between up-crossings of the mean, their 0.98 quantile) on the window; R2 % NaN
+    with fewer than shoreline.R2_MIN_EVENTS events."""
     t = np.asarray(t, dtype=np.float64)
     z = np.asarray(z, dtype=np.float64)
     m = (t >= t_start - 1e-9) & (t <= t_end + 1e-9) & np.isfinite(z)
     if m.sum() < 4:
         return {"r2": math.nan, "r_max": math.nan, "mean": math.nan, "events": 0}
     r = shoreline.runup_statistics(z[m])
-    return {"r2": r.r2, "r_max": r.runup, "mean": r.mean, "events": r.n_swash}
+    r2 = r.r2 if r.n_swash >= shoreline.R2_MIN_EVENTS else math.nan
+    return {"r2": r2, "r_max": r.runup, "mean": r.mean, "events": r.n_swash}
 
 
 def _window_bounds(runs: Mapping[str, xr.Dataset], t0: float) -> dict[str, dict[str, tuple]]:
@@ -189,9 +200,11 @@ def sea_comparison(bous: xr.Dataset, sph: xr.Dataset, cmp: xr.Dataset | None = N
                                                       {"units": "Hz"}))
     x_lo = float(cmp["x"].values.min()) if cmp is not None and "x" in cmp else -math.inf
     out = out.merge(_along_x(bous, sph, *bounds["sph"]["common"], fp, x_lo, still))
-    out = out.merge(_runup(cmp, bounds))
+    x_toe = geo.get("beach_x0")
+    out = out.merge(_runup(cmp, bounds, own_shoreline(bous, cmp, x_toe)))
     out.attrs.update(sea_t_start=t0, sea_t_end_common=bounds["sph"]["common"][1],
-                     sea_peak_period=tp)
+                     sea_peak_period=tp,
+                     **{f"sea_t_end_own_{m}": bounds[m]["own"][1] for m in MODELS})
     return out
 
 
@@ -218,9 +231,34 @@ def _along_x(bous: xr.Dataset, sph: xr.Dataset, t0: float, t1: float, fp: float,
     return out
 
 
-def _runup(cmp: xr.Dataset | None, bounds: dict) -> xr.Dataset:
+def own_shoreline(bous: xr.Dataset, cmp: xr.Dataset | None, x_toe: float | None
+                  ) -> tuple[np.ndarray, np.ndarray] | None:
+    """(t, z) of the Boussinesq shoreline elevation over its whole run, past the common
+    times of the comparison's series: the comparison's one definition
+    (pywrap.analysis.shoreline on the comparison's x, from the beach toe x_toe, with its
+    shoreline_depth, above its shoreline_still) on the model's own snapshots: at the
+    comparison's times, where its snapshots are (an irregular run's clocks are not
+    shifted), the comparison's shoreline_elevation. None without a comparison or a toe (the
+    SPH namelist's geometry.beach_x0, as the comparison's)."""
+    need = ("shoreline_elevation", "shoreline_still", "x")
+    if cmp is None or x_toe is None or not all(k in cmp for k in need) or "eta" not in bous:
+        return None
+    x = cmp["x"].values
+    j = np.flatnonzero((bous.x.values >= x[0] - 1e-9) & (bous.x.values <= x[-1] + 1e-9))
+    delta = float(cmp.attrs.get("shoreline_depth", shoreline.DELTA))
+    line = shoreline.boussinesq_shoreline(
+        bous.time.values, bous.x.values[j], bous.depth.values[j],
+        bous.eta.transpose("time", "x").values[:, j],
+        bous.wet.transpose("time", "x").values[:, j], float(x_toe), delta)
+    still = float(cmp["shoreline_still"].isel(model=MODELS.index("boussinesq")))
+    return line.t, line.elevation - still
+
+
+def _runup(cmp: xr.Dataset | None, bounds: dict,
+           own: tuple[np.ndarray, np.ndarray] | None = None) -> xr.Dataset:
     """R2 %, R_max, mean shoreline and events per model and window from cmp's shoreline
-    series (NaN without them)."""
+    series, the Boussinesq 'own' window from own (its series over its whole run; NaN
+    without them)."""
     rows = {k: np.full((len(MODELS), len(WINDOWS)), np.nan) for k in ("r2", "r_max", "mean")}
     events = np.zeros((len(MODELS), len(WINDOWS)), dtype=np.int32)
     resolved = cmp is None or int(cmp.get("sph_film_resolved", 1)) == 1
@@ -232,30 +270,103 @@ def _runup(cmp: xr.Dataset | None, bounds: dict) -> xr.Dataset:
         series = cmp["shoreline_elevation"].sel(model=m)
         t = series["time_shore"].values
         for j, w in enumerate(WINDOWS):
-            st = runup_statistics(t, series.values, *bounds[m][w])
+            tz = (t, series.values) if m == "sph" or w == "common" or own is None else own
+            st = runup_statistics(*tz, *bounds[m][w])
             for k in rows:
                 rows[k][i, j] = st[k]
             events[i, j] = st["events"]
     attrs = {"units": "m"}
+    need = shoreline.R2_MIN_EVENTS
     return xr.Dataset({
         "sea_runup_2pc": (("model", "window"), rows["r2"], {
             **attrs, "long_name": "run-up R2 %: the level exceeded by 2 % of the run-up "
-            "events (maxima of the shoreline elevation between up-crossings of its mean); "
-            "NaN for SPH where the comparison finds its swash film unresolved"}),
+            "events (maxima of the shoreline elevation between up-crossings of its mean)",
+            "min_events": np.int32(need),
+            "comment": f"NaN where sea_runup_events < min_events ({need}: 2 % of the events "
+            "is then less than one), and for SPH where the comparison finds its swash film "
+            "unresolved (sph_film_resolved = 0)"}),
         "sea_runup_max": (("model", "window"), rows["r_max"], {
             **attrs, "long_name": "highest run-up event"}),
         "sea_shoreline_mean": (("model", "window"), rows["mean"], {
             **attrs, "long_name": "mean shoreline elevation (set-up at the shoreline)"}),
         "sea_runup_events": (("model", "window"), events, {
-            "units": "1", "long_name": "number of run-up events"}),
+            "units": "1", "long_name": "number of run-up events sea_runup_2pc rests on: "
+            "maxima of the shoreline elevation between successive up-crossings of its mean "
+            "(0 where there is no shoreline series or the SPH swash film is unresolved)"}),
     })
+
+
+def snapshot_times(bous: xr.Dataset, sph: xr.Dataset) -> tuple[float, float, float]:
+    """The comparison's snapshot times of an irregular run (eta, u_sigma, the snapshot
+    figure) when none are asked for: the last peak period of the common record, every
+    half peak period (the paper's spacing for its period), so inside both runs."""
+    tp = peak_period(bous)
+    t1 = min(float(bous.time.values[-1]), float(sph.time.values[-1]))
+    return max(t1 - tp, 0.0), max(t1 - 0.5 * tp, 0.0), t1
+
+
+def sea_summary(cmp: xr.Dataset) -> str:
+    """What run-both and compare print above sea_table for an irregular sea, in place of the
+    regular-wave table: the windows, the snapshot times, the still levels and, where the SPH
+    film is too thin, why its run-up is not given."""
+    from .table import film_line, still_level_line
+
+    a = cmp.attrs
+    own = ", ".join(f"{m} {a[f'sea_t_end_own_{m}']:.4g} s" for m in MODELS
+                    if f"sea_t_end_own_{m}" in a)
+    lines = [f"irregular sea (peak period {a['sea_peak_period']:g} s): statistics over "
+             f"'common' {a['sea_t_start']:.4g} to {a['sea_t_end_common']:.4g} s (both models)"
+             f" and 'own' (each to the end of its run: {own}); snapshots (eta, u_sigma, "
+             "figures) at t = " + ", ".join(f"{t:g}" for t in cmp.time_compare.values) + " s",
+             still_level_line(cmp)]
+    if not bool(cmp.sph_film_resolved):
+        lines.append(film_line(cmp))
+    lines.append(f"the regular-wave metrics in comparison.nc (H(x), lags, norms, run-up; "
+                 f"window {a['window']}) read the sea as a wave of the peak period and are "
+                 "not printed")
+    return "\n".join(lines)
+
+
+def runup_cell(r2: float, events: int, need: int = shoreline.R2_MIN_EVENTS) -> str:
+    """R2 % in mm as the table prints it: the value, or "n/a (N events, need 50)" where it
+    rests on too few run-up events to be one."""
+    if events < need or not math.isfinite(r2):
+        return f"n/a ({events} event{'s' * (events != 1)}, need {need})"
+    return f"{1e3 * r2:.3g}"
+
+
+def _runup_table(ds: xr.Dataset) -> list[str]:
+    """The run-up rows of sea_table, per model and window: R2 % with the number of events it
+    rests on, R_max and the mean shoreline (mm above each model's still shoreline)."""
+    need = int(ds["sea_runup_2pc"].attrs.get("min_events", shoreline.R2_MIN_EVENTS))
+    lines = [f"run-up (shoreline elevation above each model's still shoreline; R2 % needs at "
+             f"least {need} events)",
+             f"{'model':<11}{'window':<8}{'R2% mm':>26}{'events':>8}{'max mm':>10}"
+             f"{'mean mm':>10}"]
+    for m in ds["model"].values:
+        for w in ds["window"].values:
+            r = {k: float(ds[f"sea_{k}"].sel(model=m, window=w))
+                 for k in ("runup_2pc", "runup_max", "shoreline_mean")}
+            n = int(ds["sea_runup_events"].sel(model=m, window=w))
+            head = f"{m!s:<11}{w!s:<8}"
+            if not math.isfinite(r["runup_max"]):
+                why = ("not resolved (comparison: swash film)" if m == "sph"
+                       else "no shoreline in the window")
+                lines.append(f"{head}{why:>26}")
+                continue
+            lines.append(f"{head}{runup_cell(r['runup_2pc'], n, need):>26}{n:>8}"
+                         f"{1e3 * r['runup_max']:>10.3g}{1e3 * r['shoreline_mean']:>10.3g}")
+    return lines
 
 
 def sea_table(ds: xr.Dataset, window: str = "common") -> str:
     """The statistics table of sea_comparison (or of gauge statistics of one or both
-    models) at every gauge, one row per model and gauge; run-up R2 % below."""
-    lines = [f"irregular sea, window '{window}' from {ds.attrs.get('sea_t_start', 0):.4g} s "
-             f"(peak period {ds.attrs.get('sea_peak_period', float('nan')):g} s)"]
+    models) at every gauge over window, one row per model and gauge; below it the run-up of
+    every window, R2 % with the number of events it rests on."""
+    end = (f" to {ds.attrs['sea_t_end_common']:.4g} s" if window == "common"
+           and "sea_t_end_common" in ds.attrs else "")
+    lines = [f"irregular sea, window '{window}' from {ds.attrs.get('sea_t_start', 0):.4g} s"
+             f"{end} (peak period {ds.attrs.get('sea_peak_period', float('nan')):g} s)"]
     head = f"{'model':<11}{'x m':>6}" + "".join(f"{h:>10}" for _, h, _ in TABLE)
     lines.append(head)
     for m in ds["model"].values:
@@ -268,16 +379,7 @@ def sea_table(ds: xr.Dataset, window: str = "common") -> str:
                              f"{v * scale:>10.3g}")
             lines.append(f"{m!s:<11}{x:>6.2f}" + "".join(cells))
     if "sea_runup_2pc" in ds:
-        for m in ds["model"].values:
-            r = {k: float(ds[f"sea_{k}"].sel(model=m, window=window))
-                 for k in ("runup_2pc", "runup_max", "shoreline_mean")}
-            n = int(ds["sea_runup_events"].sel(model=m, window=window))
-            if not math.isfinite(r["runup_2pc"]):
-                lines.append(f"{m!s:<11}run-up not resolved (comparison: swash film)")
-                continue
-            lines.append(f"{m!s:<11}run-up R2% {1e3 * r['runup_2pc']:.3g} mm, max "
-                         f"{1e3 * r['runup_max']:.3g} mm, mean shoreline "
-                         f"{1e3 * r['shoreline_mean']:.3g} mm ({n} events)")
+        lines += _runup_table(ds)
     return "\n".join(lines)
 
 

@@ -19,8 +19,14 @@ elevation.
 - Normal depth = vertical depth times cos(beta) on a bed of slope tan(beta).
 - The shoreline's elevation is the bed's elevation there, above still water, sampled at the
   same output times in both models. Run-up R is its maximum, R2% the level exceeded by 2 %
-  of the swash maxima (one per swash cycle: between up-crossings of the series' mean), the
-  swash range its max - min and the shoreline mean its mean, each over the window.
+  of the swash maxima (one per swash event: the highest value between two successive
+  up-crossings of the series' mean, as Stockdon et al. 2006 and Mase 1989 count them; the
+  part before the first and after the last up-crossing is no whole event), the swash range
+  its max - min and the shoreline mean its mean, each over the window.
+- R2 % of an irregular swash is a statistic of its maxima only when 2 % of them is at least
+  one event: R2_MIN_EVENTS = 50. With fewer, np.quantile(maxima, 0.98) lies between the two
+  highest maxima and only the highest exceeds it (more than 2 % of them): a figure about
+  the highest event, not the 2 % exceedance.
 """
 
 from __future__ import annotations
@@ -32,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 DELTA = 1.0e-3  # m: default threshold depth, the Boussinesq model's default h_dry
+R2_MIN_EVENTS = 50  # swash maxima an R2 % needs: 2 % of them at least one event
 
 
 def crossing(x: np.ndarray, depth: np.ndarray, delta: float, x_start: float) -> float:
@@ -127,29 +134,41 @@ class Runup:
     r2: float  # exceeded by 2 % of the swash maxima
     mean: float
     swash_range: float
-    n_swash: int  # swash maxima found
+    n_swash: int  # whole swash events (maxima between successive up-crossings of the mean)
 
 
-def swash_maxima(z: np.ndarray) -> np.ndarray:
-    """The largest value of each swash cycle: between successive up-crossings of the
-    series' mean (the whole series when it never crosses up twice)."""
+def swash_events(z: np.ndarray) -> np.ndarray:
+    """The maximum of each whole swash event: the largest value between two successive
+    up-crossings of the series' mean (none when it crosses up fewer than twice)."""
     z = np.asarray(z, dtype=float)
     z = z[np.isfinite(z)]
     if z.size == 0:
         return z
     above = z > z.mean()
     up = np.flatnonzero(~above[:-1] & above[1:]) + 1
-    if up.size < 2:
-        return np.array([z.max()])
     return np.array([z[a:b].max() for a, b in zip(up[:-1], up[1:], strict=True)])
 
 
+def swash_maxima(z: np.ndarray) -> np.ndarray:
+    """The swash events' maxima, or the series' maximum when it holds no whole event (one
+    period of a regular swash, as the regular comparison's one-period values read it)."""
+    peaks = swash_events(z)
+    if peaks.size:
+        return peaks
+    z = np.asarray(z, dtype=float)
+    z = z[np.isfinite(z)]
+    return np.array([z.max()]) if z.size else z
+
+
 def runup_statistics(z: np.ndarray) -> Runup:
-    """R, R2%, mean and swash range of a shoreline elevation series (NaN where empty)."""
+    """R, R2%, mean, swash range and the number of whole swash events of a shoreline
+    elevation series (NaN where empty). R2 % is the 0.98 quantile of swash_maxima,
+    whatever their number: test n_swash against R2_MIN_EVENTS before taking it for an
+    irregular swash's R2 %."""
     z = np.asarray(z, dtype=float)
     z = z[np.isfinite(z)]
     if z.size == 0:
         return Runup(math.nan, math.nan, math.nan, math.nan, 0)
     peaks = swash_maxima(z)
     return Runup(float(z.max()), float(np.quantile(peaks, 0.98)), float(z.mean()),
-                 float(z.max() - z.min()), int(peaks.size))
+                 float(z.max() - z.min()), int(swash_events(z).size))

@@ -24,6 +24,23 @@ def _pm(cmp: xr.Dataset, name: str, scale: float, fmt: str, sel: dict | None = N
     return text
 
 
+def still_level_line(cmp: xr.Dataset) -> str:
+    """Each model's still level above its datum, the level everything is taken from."""
+    sb, ss = cmp.still_level.values * 1e3
+    return (f"still level (own water at rest, above the datum): boussinesq {sb:+.2f} mm, "
+            f"sph {ss:+.2f} mm (SPH settling); levels and eta below are from these")
+
+
+def film_line(cmp: xr.Dataset) -> str:
+    """Why the SPH run-up is not resolved: the Boussinesq swash film against the SPH dx."""
+    film = float(cmp.swash_film_thickness) * 1e3
+    need = float(cmp.attrs["sph_film_needed"]) * 1e3
+    return (f"  SPH run-up not resolved: the Boussinesq swash film at the still "
+            f"shoreline is {film:.1f} mm thick; the SPH particles resolve films of "
+            f"{need:.0f} mm ({FILM_LAYERS:g} dx) or more: dx <= "
+            f"{film / FILM_LAYERS:.1f} mm would")
+
+
 def metrics_table(cmp: xr.Dataset) -> str:
     """A plain-text table of the comparison metrics, each headline metric with its standard
     error over the window's periods (±)."""
@@ -37,9 +54,7 @@ def metrics_table(cmp: xr.Dataset) -> str:
              "over the window's periods"]
     if cmp.attrs.get("note"):
         lines.append(cmp.attrs["note"])
-    sb, ss = cmp.still_level.values * 1e3
-    lines.append(f"still level (own water at rest, above the datum): boussinesq {sb:+.2f} mm, "
-                 f"sph {ss:+.2f} mm (SPH settling); levels and eta below are from these")
+    lines.append(still_level_line(cmp))
     lines.append(f"{'':26}{'boussinesq':>16}{'sph':>16}")
     resolved = bool(cmp.sph_film_resolved)
     for label, var, scale, unit, fmt in (
@@ -54,12 +69,7 @@ def metrics_table(cmp: xr.Dataset) -> str:
             s = "not resolved"
         lines.append(f"{label:26}{b:>16}{s:>16}  {unit}")
     if not resolved:
-        film = float(cmp.swash_film_thickness) * 1e3
-        need = float(cmp.attrs["sph_film_needed"]) * 1e3
-        lines.append(f"  SPH run-up not resolved: the Boussinesq swash film at the still "
-                     f"shoreline is {film:.1f} mm thick; the SPH particles resolve films of "
-                     f"{need:.0f} mm ({FILM_LAYERS:g} dx) or more: dx <= "
-                     f"{film / FILM_LAYERS:.1f} mm would")
+        lines.append(film_line(cmp))
     lines.append(f"{'Boussinesq onset':26}{float(cmp.x_breaking_onset):16.3f}  m")
     lines.append("phase lag SPH - Boussinesq (correlation / first harmonic): " + "; ".join(
         f"x = {x:g} m: {pm('phase_lag', 1.0, '+.3f', station=x)} / "
