@@ -20,7 +20,7 @@ module sph_forces
   use sph_mdbc, only: mdbc_densities, no_penetration_shift
   use sph_kernels, only: kernel_table, KERNEL_SUPPORT, table_lookup
   use sph_eos, only: tait_state
-  use sph_neighbours, only: pair_search, update_pair_search, row_range
+  use sph_neighbours, only: pair_search, update_pair_search, row_range, half_stencil_range
   use sph_sps, only: sps_stress, sps_width
   use sph_boundaries, only: repulsive_force, wall_spacing
   use sph_density_diffusion, only: diffusion_params, make_diffusion_params, &
@@ -368,7 +368,7 @@ contains
     type(sorted_particles), intent(in) :: p
     real(dp), intent(in) :: r2max
     integer, intent(out) :: nb(ps%maxc), m, nw(ps%maxc), mw
-    integer :: k, sb, s1, s2, c, stride, near, ff
+    integer :: k, sb, s1, s2, near, ff
     real(dp) :: xa, za, fla, drx, drz, r2
     xa = p%x(sa); za = p%z(sa); fla = p%fl(sa)
     m = 0
@@ -391,15 +391,8 @@ contains
       end do
       return
     end if
-    c = ps%cl%cell(sa)
-    stride = ps%cl%stride
-    s1 = sa + 1
-    s2 = ps%cl%start(c + 2) - 1
     do k = 1, 2
-      if (k == 2) then
-        s1 = ps%cl%start(c + stride - 1)
-        s2 = ps%cl%start(c + stride + 2) - 1
-      end if
+      call half_stencil_range(ps%cl, sa, k, s1, s2)
       do sb = s1, s2
         drx = xa - p%x(sb)
         drz = za - p%z(sb)

@@ -16,8 +16,8 @@ module sph_neighbours
   use sph_types, only: KIND_REMOVED, KIND_FLUID
   implicit none
   private
-  public :: cell_list, build_cell_list, row_range, cell_of, neighbours_all_pairs, &
-            neighbours_cells, pair_search, update_pair_search
+  public :: cell_list, build_cell_list, row_range, half_stencil_range, cell_of, &
+            neighbours_all_pairs, neighbours_cells, pair_search, update_pair_search
 
   type cell_list
     integer :: ncx = 0, ncz = 0, nact = 0
@@ -129,6 +129,21 @@ contains
     s2 = cl%start(cr + 2) - 1
   end subroutine row_range
 
+  ! Sorted-slot range k of the half stencil of sorted slot sa, which meets each pair once:
+  ! k = 1 the later slots of its own cell and the cell above, k = 2 the three cells of the
+  ! next column (row_range); each consecutive in memory.
+  pure subroutine half_stencil_range(cl, sa, k, s1, s2)
+    type(cell_list), intent(in) :: cl
+    integer, intent(in) :: sa, k
+    integer, intent(out) :: s1, s2
+    if (k == 1) then
+      s1 = sa + 1
+      s2 = cl%start(cl%cell(sa) + 2) - 1
+    else
+      call row_range(cl, cl%cell(sa), 1, s1, s2)
+    end if
+  end subroutine half_stencil_range
+
   ! The pairs of the current positions for nt threads: with dmax > 0 the Verlet list of
   ! reach rl, kept while no particle has moved more than dmax since it was made, else made
   ! anew; with dmax = 0 a fresh cell list of cells csize. single_cell: one cell, the
@@ -164,7 +179,7 @@ contains
   ! column).
   subroutine stencil_shares(ps)
     type(pair_search), intent(inout) :: ps
-    integer :: it, nt, nblock, na, stride, c
+    integer :: it, nt, nblock, na, stride, c, s1, s2
     na = ps%cl%nact
     stride = ps%cl%stride
     ps%maxc = 1
@@ -178,8 +193,10 @@ contains
       ps%lo(it) = ((it - 1) * nblock / nt) * BLOCK + 1
       ps%hi(it) = min((it * nblock / nt) * BLOCK, na)
       ps%reach(it) = ps%hi(it)
-      if (ps%hi(it) >= ps%lo(it)) ps%reach(it) = min(na, max(ps%hi(it), &
-        ps%cl%start(ps%cl%cell(ps%hi(it)) + stride + 2) - 1))
+      if (ps%hi(it) >= ps%lo(it)) then
+        call half_stencil_range(ps%cl, ps%hi(it), 2, s1, s2)
+        ps%reach(it) = min(na, max(ps%hi(it), s2))
+      end if
     end do
   end subroutine stencil_shares
 
@@ -215,29 +232,22 @@ contains
     real(dp), intent(in) :: x(n), z(n), xmin, xmax, zmin, zmax, rl
     logical, intent(in) :: single_cell
     type(pair_search), intent(inout) :: ps
-    integer :: na, sa, sb, k, s1, s2, c, stride, cnt, cntw, nt, it, nblock, i, fill
+    integer :: na, sa, sb, k, s1, s2, cnt, cntw, nt, it, nblock, i, fill
     real(dp) :: rl2, xa, za
     logical :: fa, fb
     call build_cell_list(n, x, z, kind, xmin, xmax, zmin, zmax, rl, single_cell, ps%cl)
     na = ps%cl%nact
-    stride = ps%cl%stride
     rl2 = rl * rl
     do fill = 0, 1
-      !$omp parallel do schedule(static) private(i, sb, k, s1, s2, c, cnt, cntw, xa, za, fa, fb)
+      !$omp parallel do schedule(static) private(i, sb, k, s1, s2, cnt, cntw, xa, za, fa, fb)
       do sa = 1, na
         i = ps%cl%order(sa)
         xa = x(i); za = z(i)
         fa = kind(i) == KIND_FLUID
-        c = ps%cl%cell(sa)
         cnt = 0
         cntw = 0
-        s1 = sa + 1
-        s2 = ps%cl%start(c + 2) - 1
         do k = 1, 2
-          if (k == 2) then
-            s1 = ps%cl%start(c + stride - 1)
-            s2 = ps%cl%start(c + stride + 2) - 1
-          end if
+          call half_stencil_range(ps%cl, sa, k, s1, s2)
           do sb = s1, s2
             fb = kind(ps%cl%order(sb)) == KIND_FLUID
             if (.not. (fa .or. fb)) cycle
