@@ -148,6 +148,23 @@ def test_one_shoreline_in_both_models(synthetic: xr.Dataset) -> None:
     assert "not resolved" in metrics_table(cmp)
 
 
+def test_breaking_onset_is_the_most_seaward_flag_in_the_window(synthetic: xr.Dataset) -> None:
+    """No point flagged: the onset is NaN and the table says the criterion never fired (its
+    largest H is then no break point). Flags at x = 2.80 m in the window and at 1.00 m only
+    before it: the onset is 2.80 m."""
+    assert math.isnan(float(synthetic.x_breaking_onset))
+    assert "never" in metrics_table(synthetic)
+    t = _times()
+    bous = _bous(t)
+    flag = bous.breaking.values
+    x, tt = bous.x.values, bous.time.values
+    flag[(tt >= 25.3)[:, None] & (np.abs(x - 2.8) < 0.03)[None, :]] = 1
+    flag[(tt < 20.0)[:, None] & (np.abs(x - 1.0) < 0.03)[None, :]] = 1
+    cmp = compare(bous, _sph(t))
+    assert float(cmp.x_breaking_onset) == pytest.approx(2.80, abs=1e-9)
+    assert "2.800" in metrics_table(cmp)
+
+
 def test_a_film_thick_enough_resolves_the_sph_runup() -> None:
     t = _times(12.0)
     cmp = compare(_bous(t), _sph(t, dx=0.002))

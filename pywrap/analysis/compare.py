@@ -717,7 +717,7 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
                               "bed elevation above still water (minus the SPH still-water "
                               "depth)"),
         "x_breaking_onset": _var((), onset_b, "m", "Boussinesq breaking onset: most seaward "
-                                 "point flagged breaking in the window"),
+                                 "point flagged breaking in the window (NaN: never flagged)"),
         "shoreline_elevation": _var(("model", "time_shore"),
                                     np.stack([shores.rise(m) for m in (0, 1)]), "m",
                                     "shoreline elevation above the model's still shoreline: "

@@ -70,7 +70,10 @@ def metrics_table(cmp: xr.Dataset) -> str:
         lines.append(f"{label:26}{b:>16}{s:>16}  {unit}")
     if not resolved:
         lines.append(film_line(cmp))
-    lines.append(f"{'Boussinesq onset':26}{float(cmp.x_breaking_onset):16.3f}  m")
+    onset = float(cmp.x_breaking_onset)
+    lines.append(f"{'Boussinesq onset':26}{onset:16.3f}  m" if math.isfinite(onset) else
+                 f"{'Boussinesq onset':26}{'never':>16}  (its breaking criterion did not fire "
+                 "in the window: its largest H is not a break point)")
     lines.append("phase lag SPH - Boussinesq (correlation / first harmonic): " + "; ".join(
         f"x = {x:g} m: {pm('phase_lag', 1.0, '+.3f', station=x)} / "
         f"{float(cmp.phase_lag_harmonic.sel(station=x)):+.3f} s" for x in cmp.station.values))
