@@ -173,13 +173,27 @@ contains
     end if
   end subroutine update_pair_search
 
+  ! Static shares of nt = size(lo) threads over the na sorted slots, whole blocks of BLOCK
+  ! slots each: thread t takes slots lo(t)..hi(t) (none where hi(t) < lo(t)).
+  pure subroutine block_shares(na, lo, hi)
+    integer, intent(in) :: na
+    integer, intent(out) :: lo(:), hi(:)
+    integer :: it, nt, nblock
+    nt = size(lo)
+    nblock = (na + BLOCK - 1) / BLOCK
+    do it = 1, nt
+      lo(it) = ((it - 1) * nblock / nt) * BLOCK + 1
+      hi(it) = min((it * nblock / nt) * BLOCK, na)
+    end do
+  end subroutine block_shares
+
   ! Thread shares of the cell-stencil search: static shares of whole blocks; the reach of a
   ! share is the end of the next column's cells beside its last particle. Also the longest
   ! candidate list of one particle (own cell and the one above, three cells of the next
   ! column).
   subroutine stencil_shares(ps)
     type(pair_search), intent(inout) :: ps
-    integer :: it, nt, nblock, na, stride, c, s1, s2
+    integer :: it, na, stride, c, s1, s2
     na = ps%cl%nact
     stride = ps%cl%stride
     ps%maxc = 1
@@ -187,11 +201,8 @@ contains
       ps%maxc = max(ps%maxc, ps%cl%start(c + 2) - ps%cl%start(c) + &
                     ps%cl%start(c + stride + 2) - ps%cl%start(c + stride - 1))
     end do
-    nt = size(ps%lo)
-    nblock = (na + BLOCK - 1) / BLOCK
-    do it = 1, nt
-      ps%lo(it) = ((it - 1) * nblock / nt) * BLOCK + 1
-      ps%hi(it) = min((it * nblock / nt) * BLOCK, na)
+    call block_shares(na, ps%lo, ps%hi)
+    do it = 1, size(ps%lo)
       ps%reach(it) = ps%hi(it)
       if (ps%hi(it) >= ps%lo(it)) then
         call half_stencil_range(ps%cl, ps%hi(it), 2, s1, s2)
@@ -232,7 +243,7 @@ contains
     real(dp), intent(in) :: x(n), z(n), xmin, xmax, zmin, zmax, rl
     logical, intent(in) :: single_cell
     type(pair_search), intent(inout) :: ps
-    integer :: na, sa, sb, k, s1, s2, cnt, cntw, nt, it, nblock, i, fill
+    integer :: na, sa, sb, k, s1, s2, cnt, cntw, it, i, fill
     real(dp) :: rl2, xa, za
     logical :: fa, fb
     call build_cell_list(n, x, z, kind, xmin, xmax, zmin, zmax, rl, single_cell, ps%cl)
@@ -282,11 +293,8 @@ contains
       end if
     end do
     ! thread shares of whole blocks; partners reach forward only
-    nt = size(ps%lo)
-    nblock = (na + BLOCK - 1) / BLOCK
-    do it = 1, nt
-      ps%lo(it) = ((it - 1) * nblock / nt) * BLOCK + 1
-      ps%hi(it) = min((it * nblock / nt) * BLOCK, na)
+    call block_shares(na, ps%lo, ps%hi)
+    do it = 1, size(ps%lo)
       ps%reach(it) = ps%hi(it)
       do sa = ps%lo(it), ps%hi(it)
         if (ps%vstart(sa + 1) > ps%vstart(sa)) &
