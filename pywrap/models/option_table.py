@@ -2,11 +2,12 @@
 integer array ``iopt`` and a real array ``ropt``, slot = position in the model's table + 1.
 Each model's ``options`` module holds its two tables; this module packs the arrays by name
 and writes the Fortran module of named slots generated from the tables
-(``python tools/fortran_options.py``)."""
+(``python tools/fortran_options.py``); an ``OptionTable`` holds one model's."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,3 +39,23 @@ def fortran_module(name: str, header: Sequence[str], iopt: Sequence[str],
             lines.append(f"  integer, parameter, public :: {prefix}_{slot.upper()} = {i}")
     lines.append(f"end module {name}")
     return "\n".join(lines) + "\n"
+
+
+@dataclass(frozen=True)
+class OptionTable:
+    """One model's two tables, with the name and header comment of its Fortran module."""
+
+    model: str
+    module: str
+    header: Sequence[str]
+    iopt: Sequence[str]
+    ropt: Sequence[str]
+
+    def pack(self, ints: Mapping[str, int],
+             reals: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        """iopt and ropt from values by name (every slot given once, no other name)."""
+        return pack(self.model, self.iopt, self.ropt, ints, reals)
+
+    def fortran_module(self) -> str:
+        """The text of the model's fortran/<model>/options.f90."""
+        return fortran_module(self.module, self.header, self.iopt, self.ropt)

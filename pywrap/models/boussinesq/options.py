@@ -11,10 +11,6 @@ array sizes agree with it.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
-import numpy as np
-
 from .. import option_table
 
 IOPT = (
@@ -27,11 +23,6 @@ ROPT = (
 )
 
 
-def pack(ints: Mapping[str, int], reals: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """iopt and ropt from values by name (every slot given once, no other name)."""
-    return option_table.pack("boussinesq", IOPT, ROPT, ints, reals)
-
-
 HEADER = (
     "Slots of the Boussinesq option arrays iopt and ropt (api.f90), by the make_model",
     "argument each fills. Generated from pywrap/models/boussinesq/options.py by",
@@ -40,6 +31,6 @@ HEADER = (
 )
 
 
-def fortran_module() -> str:
-    """The text of fortran/boussinesq/options.f90."""
-    return option_table.fortran_module("bous_options", HEADER, IOPT, ROPT)
+TABLE = option_table.OptionTable("boussinesq", "bous_options", HEADER, IOPT, ROPT)
+pack = TABLE.pack  # iopt and ropt from values by name
+fortran_module = TABLE.fortran_module  # the text of fortran/boussinesq/options.f90

@@ -11,7 +11,6 @@ checks that the Fortran module, the unpacking and api.f90's array sizes agree wi
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -49,11 +48,6 @@ ROPT = (
 )
 
 
-def pack(ints: Mapping[str, int], reals: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """iopt and ropt from values by name (every slot given once, no other name)."""
-    return option_table.pack("sph", IOPT, ROPT, ints, reals)
-
-
 HEADER = (
     "Slots of the SPH option arrays iopt and ropt (api.f90), by the sph_settings component",
     "each fills. Generated from pywrap/models/sph/options.py by tools/fortran_options.py: edit",
@@ -61,9 +55,9 @@ HEADER = (
 )
 
 
-def fortran_module() -> str:
-    """The text of fortran/sph/options.f90."""
-    return option_table.fortran_module("sph_options", HEADER, IOPT, ROPT)
+TABLE = option_table.OptionTable("sph", "sph_options", HEADER, IOPT, ROPT)
+pack = TABLE.pack  # iopt and ropt from values by name
+fortran_module = TABLE.fortran_module  # the text of fortran/sph/options.f90
 
 
 def pack_options(nml: dict[str, dict[str, Any]]) -> tuple[np.ndarray, np.ndarray]:
