@@ -190,9 +190,7 @@ contains
           if (nopen) call no_penetration(i)
         end do
         !$omp end parallel do
-        work_bnd = work_bnd + dt * rt%power_bnd
-        call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
-        call finish_step()
+        call finish_step(.true.)
         if (ierr /= ERR_OK) return
         call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, wall_nb, s, tab, rt)
 
@@ -206,9 +204,7 @@ contains
         call half_step()
         call symplectic_full_step(csn)
         dt_next = min(dtp, time_step_sphysics(s, rt%fa_sph, csn, max(mu1, rt%mu_max)))
-        work_bnd = work_bnd + dt * rt%power_bnd
-        call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
-        call finish_step()
+        call finish_step(.true.)
         if (ierr /= ERR_OK) return
 
       case (INT_VERLET)
@@ -246,9 +242,7 @@ contains
         hist(1, :) = up; hist(2, :) = wp; hist(3, :) = rp
         restart = cut
         hist_ok = merge(2, 1, cut)   ! 2: the next step (another call's first) is Euler
-        work_bnd = work_bnd + dt * rt%power_bnd
-        call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
-        call finish_step()
+        call finish_step(.true.)
         if (ierr /= ERR_OK) return
         call compute_rates(n, x, z, u, w, rho, mass, kind, nxb, nzb, dwall, wall_nb, s, tab, rt)
 
@@ -302,8 +296,7 @@ contains
         end do
         hist(1, :) = axm; hist(2, :) = azm; hist(3, :) = drm
         hist_ok = 1
-        work_bnd = work_bnd + dt * rt%power_bnd
-        call finish_step()
+        call finish_step(.false.)   ! the paddle moved to t + dt before F*
         if (ierr /= ERR_OK) return
 
       case default
@@ -384,9 +377,15 @@ contains
       end if
     end subroutine no_penetration
 
-    ! Advance the clock, remove escaped particles, check the state, filter the density.
-    subroutine finish_step()
+    ! Add the step's work on the boundary, move the paddle to t + dt (move_paddle: where the
+    ! integrator has not yet), advance the clock, remove escaped particles, check the state,
+    ! filter the density.
+    subroutine finish_step(move_paddle)
+      logical, intent(in) :: move_paddle
       integer :: j
+      work_bnd = work_bnd + dt * rt%power_bnd
+      if (move_paddle) &
+        call paddle_motion(n, kind, xr, zr, nxr, nzr, s, t + dt, x, z, u, w, nxb, nzb)
       t = t + dt
       dt_last = dt
       step = step + 1
