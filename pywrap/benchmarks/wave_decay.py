@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from .. import linear_theory, sph
+from ..analysis.harmonics import fit_harmonics
 
 T, D, H = 1.4, 0.18, 0.02
 X_PADDLE = 0.1
@@ -105,16 +106,12 @@ def flume(dx: float, name: str, settle: float = 2.0, window: float = 1.0
 
 
 def heights(t: np.ndarray, eta: np.ndarray, window: tuple[float, float]) -> tuple:
-    """Fitted height and mean level of each gauge record in the window."""
+    """Height and mean level of the least-squares sinusoid at the paddle period (with a
+    mean, harmonics.fit_harmonics) of each gauge record in the window."""
     sel = (t >= window[0]) & (t <= window[1])
-    om = 2.0 * math.pi / T
-    a = np.stack([np.cos(om * t[sel]), np.sin(om * t[sel]), np.ones(sel.sum())], 1)
-    hs, means = [], []
-    for rec in eta:
-        c, *_ = np.linalg.lstsq(a, np.nan_to_num(rec[sel]), rcond=None)
-        hs.append(2.0 * math.hypot(c[0], c[1]))
-        means.append(c[2])
-    return np.array(hs), np.array(means)
+    fits = [fit_harmonics(t[sel], rec[sel], T) for rec in eta]
+    return (np.array([math.nan if f is None else f.height for f in fits]),
+            np.array([math.nan if f is None else f.mean for f in fits]))
 
 
 def decay(x: np.ndarray, t: np.ndarray, eta: np.ndarray, window: tuple[float, float],
