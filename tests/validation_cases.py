@@ -19,7 +19,7 @@ from conftest import DATA, STILL_TANK_PROBES, read_csv, surge_front
 
 from pywrap import boussinesq as pb
 from pywrap import linear_theory, sph
-from pywrap.analysis.harmonics import harmonic_heights
+from pywrap.analysis.harmonics import fit_wave, harmonic_heights
 
 G, BETA, RHO0 = 9.81, -0.531, 1000.0
 
@@ -245,14 +245,6 @@ def transfer_from_table(kind: str, kd: float) -> float:
     return float(np.interp(kd, tab[cols[0]], tab[cols[1 if kind == "piston" else 2]]))
 
 
-def fitted_height(t: np.ndarray, eta: np.ndarray, period: float) -> float:
-    """Height of the least-squares sinusoid at the period (with a mean) fitted to eta(t)."""
-    omega = 2 * np.pi / period
-    a = np.stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)], 1)
-    c, *_ = np.linalg.lstsq(a, eta, rcond=None)
-    return float(2 * np.hypot(c[0], c[1]))
-
-
 def sph_wavemaker(kind: str) -> Case:
     """The flat part of plane_beach_flap (d = 0.18 m, T = 1.4 s, dx = 0.01 m) continued as a
     flat 2.5 m flume, the paddle `kind` with the stroke for H = 20 mm of linear wavemaker
@@ -272,7 +264,7 @@ def sph_wavemaker(kind: str) -> Case:
     ds = sph.run("plane_beach_flap", ov, t_end=WAVEMAKER_WINDOW[1], progress=False)
     t, e = ds.time_gauge.values, ds.eta_gauge[0].values
     sel = (t >= WAVEMAKER_WINDOW[0]) & (t <= WAVEMAKER_WINDOW[1])
-    h = fitted_height(t[sel], e[sel], T)
+    h = fit_wave(t[sel], e[sel], T)[0]  # the least-squares sinusoid at T, with a mean
     err = h / WAVEMAKER_H - 1.0
     return Case(f"SPH {kind} wavemaker", "linear wavemaker theory (Biesel 1951)",
                 [Check("wave height for H = 20 mm", err, 0.10,
