@@ -375,20 +375,8 @@ contains
     mw = 0
     if (ps%listed) then
       ! the Verlet list holds no pair of two boundary particles, its fluid-fluid pairs first
-      do k = ps%vstart(sa), ps%vsplit(sa) - 1
-        sb = ps%vlist(k)
-        drx = xa - p%x(sb)
-        drz = za - p%z(sb)
-        nb(m + 1) = sb
-        m = m + merge(1, 0, drx * drx + drz * drz < r2max)
-      end do
-      do k = ps%vsplit(sa), ps%vstart(sa + 1) - 1
-        sb = ps%vlist(k)
-        drx = xa - p%x(sb)
-        drz = za - p%z(sb)
-        nw(mw + 1) = sb
-        mw = mw + merge(1, 0, drx * drx + drz * drz < r2max)
-      end do
+      call within_support(ps%vlist(ps%vstart(sa):ps%vsplit(sa) - 1), nb, m)
+      call within_support(ps%vlist(ps%vsplit(sa):ps%vstart(sa + 1) - 1), nw, mw)
       return
     end if
     do k = 1, 2
@@ -405,6 +393,22 @@ contains
         mw = mw + near * (1 - ff)
       end do
     end do
+  contains
+    ! The particles of list (sorted slots) within the support of sa, appended to
+    ! out(1:cnt) by the same branch-free compaction.
+    pure subroutine within_support(list, out, cnt)
+      integer, intent(in) :: list(:)
+      integer, intent(inout) :: out(:), cnt
+      integer :: j, b
+      real(dp) :: dx, dz
+      do j = 1, size(list)
+        b = list(j)
+        dx = xa - p%x(b)
+        dz = za - p%z(b)
+        out(cnt + 1) = b
+        cnt = cnt + merge(1, 0, dx * dx + dz * dz < r2max)
+      end do
+    end subroutine within_support
   end subroutine candidates
 
   ! The pair terms of sorted particle a (slot sa) with its partners list(1:m): continuity
