@@ -37,8 +37,8 @@ contains
     type(kernel_table), intent(in) :: tab
     type(cell_list) :: cl
     real(dp), allocatable :: rnew(:), wgt(:), rh(:)
-    integer :: sa, sb, a, b, dz, s1, s2
-    real(dp) :: num, den, r2, wk, fk, ddx, ddz, v, m(6), beta(3), det
+    integer :: sa, a
+    real(dp) :: num, den, m(6), beta(3), det
     logical :: mls, hydro
     call build_cell_list(n, x, z, kind, s%xmin, s%xmax, s%zmin, s%zmax, cell_size(s), &
                          .false., cl)
@@ -63,30 +63,11 @@ contains
                      (hydro .and. s%boundary == BC_DYNAMIC))
     end do
     !$omp parallel do schedule(dynamic, 64) default(shared) &
-    !$omp private(sa, sb, a, b, dz, s1, s2, num, den, r2, wk, fk, ddx, ddz, v, m, beta, det)
+    !$omp private(sa, a, num, den, m, beta, det)
     do sa = 1, cl%nact
       a = cl%order(sa)
       if (kind(a) /= KIND_FLUID) cycle
-      num = 0.0_dp
-      den = 0.0_dp
-      m = 0.0_dp   ! A11, A12, A13, A22, A23, A33 of the symmetric MLS matrix
-      do dz = -1, 1
-        call row_range(cl, cl%cell(sa), dz, s1, s2)
-        do sb = s1, s2
-          b = cl%order(sb)
-          ddx = x(a) - x(b)
-          ddz = z(a) - z(b)
-          r2 = ddx * ddx + ddz * ddz
-          if (r2 >= tab%r2max) cycle
-          call table_lookup(tab, r2, wk, fk)
-          wk = wk * wgt(b)
-          v = mass(b) / rho(b) * wk
-          num = num + v * (rho(b) - rh(b))
-          den = den + v
-          ! the moment matrix only for MLS
-          if (mls) m = m + v * [1.0_dp, ddx, ddz, ddx * ddx, ddx * ddz, ddz * ddz]
-        end do
-      end do
+      call support_sums(a, sa, .false., beta, num, den, m)
       if (mls) then
         ! beta = first column of A^-1 (cofactors of the symmetric 3x3 matrix)
         beta(1) = m(4) * m(6) - m(5) * m(5)
@@ -96,20 +77,7 @@ contains
         ! fall back to Shepard where A is near singular (isolated particles, thin jets)
         if (abs(det) > 1.0e-3_dp * m(1) * m(4) * m(6)) then
           beta = beta / det
-          num = 0.0_dp
-          do dz = -1, 1
-            call row_range(cl, cl%cell(sa), dz, s1, s2)
-            do sb = s1, s2
-              b = cl%order(sb)
-              ddx = x(a) - x(b)
-              ddz = z(a) - z(b)
-              r2 = ddx * ddx + ddz * ddz
-              if (r2 >= tab%r2max) cycle
-              call table_lookup(tab, r2, wk, fk)
-              num = num + mass(b) / rho(b) * (rho(b) - rh(b)) * wk * wgt(b) * &
-                    (beta(1) + beta(2) * ddx + beta(3) * ddz)
-            end do
-          end do
+          call support_sums(a, sa, .true., beta, num, den, m)
           rnew(a) = rh(a) + num
           cycle
         end if
@@ -118,6 +86,50 @@ contains
     end do
     !$omp end parallel do
     rho = rnew
+
+  contains
+
+    ! Sums over the support of particle a (sorted slot sa), V_b = m_b / rho_b, the weight
+    ! wgt_b (which particles count), the departure d_b = rho_b - rho_h(z_b) (rho_h = 0 but
+    ! for 'shepard_hydrostatic'): without mls_beta, eq. (3.4)'s sum_b V_b d_b W_ab in num,
+    ! sum_b V_b W_ab in den and (MLS) the matrix A of eq. (3.7), A11, A12, A13, A22, A23, A33
+    ! in m; with mls_beta, eq. (3.5)'s sum_b V_b d_b W^MLS_ab of the given beta in num.
+    subroutine support_sums(a, sa, mls_beta, beta, num, den, m)
+      integer, intent(in) :: a, sa
+      logical, intent(in) :: mls_beta
+      real(dp), intent(in) :: beta(3)
+      real(dp), intent(out) :: num
+      real(dp), intent(inout) :: den, m(6)
+      integer :: sb, b, dz, s1, s2
+      real(dp) :: r2, wk, fk, ddx, ddz, v
+      num = 0.0_dp
+      if (.not. mls_beta) then
+        den = 0.0_dp
+        m = 0.0_dp
+      end if
+      do dz = -1, 1
+        call row_range(cl, cl%cell(sa), dz, s1, s2)
+        do sb = s1, s2
+          b = cl%order(sb)
+          ddx = x(a) - x(b)
+          ddz = z(a) - z(b)
+          r2 = ddx * ddx + ddz * ddz
+          if (r2 >= tab%r2max) cycle
+          call table_lookup(tab, r2, wk, fk)
+          if (mls_beta) then
+            num = num + mass(b) / rho(b) * (rho(b) - rh(b)) * wk * wgt(b) * &
+                  (beta(1) + beta(2) * ddx + beta(3) * ddz)
+            cycle
+          end if
+          wk = wk * wgt(b)
+          v = mass(b) / rho(b) * wk
+          num = num + v * (rho(b) - rh(b))
+          den = den + v
+          ! the moment matrix only for MLS
+          if (mls) m = m + v * [1.0_dp, ddx, ddz, ddx * ddx, ddx * ddz, ddz * ddz]
+        end do
+      end do
+    end subroutine support_sums
   end subroutine density_filter
 
 end module sph_density_filter
