@@ -321,10 +321,7 @@ contains
       if (kind(a) == KIND_REMOVED) cycle
       do b = 1, n
         if (b == a .or. kind(b) == KIND_REMOVED) cycle
-        if ((x(a) - x(b))**2 + (z(a) - z(b))**2 < r2max) then
-          nnb(a) = nnb(a) + 1
-          if (nnb(a) <= maxn) nbr(nnb(a), a) = b
-        end if
+        call add_if_near(a, b, x, z, r2max, nnb, nbr)
       end do
     end do
   end subroutine neighbours_all_pairs
@@ -348,13 +345,22 @@ contains
         do sb = s1, s2
           b = cl%order(sb)
           if (b == a) cycle
-          if ((x(a) - x(b))**2 + (z(a) - z(b))**2 < r2max) then
-            nnb(a) = nnb(a) + 1
-            if (nnb(a) <= maxn) nbr(nnb(a), a) = b
-          end if
+          call add_if_near(a, b, x, z, r2max, nnb, nbr)
         end do
       end do
     end do
   end subroutine neighbours_cells
+
+  ! Particle b recorded as a neighbour of a where it lies within r2max of it: counted in
+  ! nnb(a), listed in nbr(:, a) while there is room (the first size(nbr, 1)).
+  pure subroutine add_if_near(a, b, x, z, r2max, nnb, nbr)
+    integer, intent(in) :: a, b
+    real(dp), intent(in) :: x(:), z(:), r2max
+    integer, intent(inout) :: nnb(:), nbr(:, :)
+    if ((x(a) - x(b))**2 + (z(a) - z(b))**2 < r2max) then
+      nnb(a) = nnb(a) + 1
+      if (nnb(a) <= size(nbr, 1)) nbr(nnb(a), a) = b
+    end if
+  end subroutine add_if_near
 
 end module sph_neighbours
