@@ -86,9 +86,7 @@ def mode1_amplitude(ds, window: tuple[float, float]) -> float:
     a1 = np.nan_to_num(ds.eta.values[:, sel]) @ shape / (shape @ shape)
     t = ds.time.values
     w = (t >= window[0]) & (t <= window[1])
-    m = np.stack([np.cos(OMEGA * t[w]), np.sin(OMEGA * t[w]), np.ones(w.sum())], 1)
-    c, *_ = np.linalg.lstsq(m, a1[w], rcond=None)
-    return float(np.hypot(c[0], c[1]))
+    return 0.5 * matching.fit_wave(t[w], a1[w], T1)[0]  # |A| of the sinusoid at OMEGA, with a mean
 
 
 def _mode1_in_the_second_period(absorption: str, kind: str) -> float:
