@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pywrap.analysis.compare import compare, metrics_table
+from pywrap.analysis.compare import compare, metrics_table, region_split
 
 T = 1.4
 A = 0.005
@@ -163,6 +163,17 @@ def test_breaking_onset_is_the_most_seaward_flag_in_the_window(synthetic: xr.Dat
     cmp = compare(bous, _sph(t))
     assert float(cmp.x_breaking_onset) == pytest.approx(2.80, abs=1e-9)
     assert "2.800" in metrics_table(cmp)
+    # the regions split at the Boussinesq onset, whatever the SPH's largest H
+    assert cmp.attrs["x_break_for_regions"] == pytest.approx(2.80, abs=1e-9)
+
+
+def test_regions_split_at_the_deterministic_model() -> None:
+    """The Boussinesq onset first, then its largest H; the SPH's largest H only when the
+    Boussinesq model has none (region_split)."""
+    assert region_split(2.8, np.array([2.95, 1.2])) == 2.8
+    assert region_split(math.nan, np.array([2.95, 1.2])) == 2.95
+    assert region_split(math.nan, np.array([math.nan, 2.3])) == 2.3
+    assert region_split(math.nan, np.array([math.nan, math.nan])) == math.inf
 
 
 def test_a_film_thick_enough_resolves_the_sph_runup() -> None:

@@ -24,6 +24,7 @@ from pywrap.io import read_netcdf
 HEADLINE = ("phase_lag", "incident_height_separated", "reflection_coefficient",
             "incident_phase_lag_separated", "eta_rmse", "eta_bias", "eta_correlation",
             "mean_level_region", "height_bias", "x_breaking", "runup", "swash_range")
+SHORELINE = ("runup", "swash_range")  # SPH values left out where its swash film is unresolved
 
 
 def rows(a: xr.Dataset, b: xr.Dataset) -> list[tuple[str, float, float, float, float]]:
@@ -39,6 +40,11 @@ def rows(a: xr.Dataset, b: xr.Dataset) -> list[tuple[str, float, float, float, f
         for idx in np.ndindex(va.shape):
             label = name + "".join(f"[{va[d].values[i]}]" for d, i in zip(va.dims, idx,
                                                                         strict=True))
+            unresolved = name in SHORELINE and "model" in va.dims and str(
+                va.model.values[idx[va.dims.index("model")]]) == "sph" and not (
+                int(a.get("sph_film_resolved", 1)) and int(b.get("sph_film_resolved", 1)))
+            if unresolved:  # the table prints "not resolved": no physics to compare
+                continue
             x, y = float(va.values[idx]), float(vb.values[idx])
             se = math.hypot(float(ua.values[idx]), float(ub.values[idx]))
             z = abs(x - y) / se if se > 0 else math.nan

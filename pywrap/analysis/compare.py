@@ -482,6 +482,20 @@ class _Setup:
     separate: bool  # the flat-bed gauges separate incident and reflected waves
 
 
+def region_split(onset: float, x_largest: np.ndarray) -> float:
+    """x where the slope region ends and the surf region starts: the Boussinesq model's
+    breaking onset, or, where its criterion never fires, the x of its largest H (the SPH's
+    only when the Boussinesq model has none). The deterministic model sets it, so that two
+    runs of one case share their regions: on a beach that reflects, the SPH's largest H is
+    the top of one partial-standing-wave antinode among several of nearly equal height
+    (plane_beach@comparison: 2.93 m on one thread, 2.28 m on two), and on the paper case
+    the SPH wave loses height from the paddle on, so its largest H is at the beach's toe."""
+    for v in (onset, *x_largest):
+        if math.isfinite(v):
+            return float(v)
+    return math.inf
+
+
 def _regions(c: _Common, x_break: float) -> dict[str, np.ndarray]:
     x = c.x
     return {"flat": x < c.geo.beach_x0,
@@ -677,10 +691,10 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
     t_pick, note = _pick_times(times, t_all)
     c = _common_fields(bous, sph, geo, T, x, inside, t_all, n_periods, shoreline_depth)
     xbreak = _x_of_largest(c, _heights(c, c.win))
-    x_break = float(np.nanmin(xbreak)) if np.isfinite(xbreak).any() else math.inf
     flag = bous.breaking.isel(x=np.flatnonzero(inside)).sel(
         time=slice(c.tw[0] - 1e-9, c.tw[-1] + 1e-9)).max("time").values
     onset_b = float(x[np.flatnonzero(flag > 0)[0]]) if np.any(flag > 0) else math.nan
+    x_break = region_split(onset_b, xbreak)
     s = _setup(c, stations, flat_gauges, x_break)
     shores = _shorelines(bous, sph, c, shoreline_depth)
     w = _window_metrics(c, c.win, s, shores)
@@ -813,7 +827,8 @@ def compare(bous: xr.Dataset, sph: xr.Dataset, times: Sequence[float] = PAPER_TI
             "sigma": ("sigma", sigma, {"units": "1", "long_name": "sigma level, -1 bed, 0 "
                                        "surface", "positive": "up"}),
             "region": ("region", list(REGIONS), {"long_name": "flat bed; slope seaward of "
-                                                  "breaking; surf and swash zone"}),
+                                                  "x_break_for_regions; surf and swash zone "
+                                                  "shoreward of it"}),
         },
         attrs={
             "title": "pywrap intercomparison: SPH vs Boussinesq",
