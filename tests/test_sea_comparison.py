@@ -256,5 +256,5 @@ def test_irregular_summary_gives_its_windows_and_snapshots_inside_the_run(
     assert f"'common' {t0:.4g} to 70 s" in text
     assert "boussinesq 140 s, sph 70 s" in text
     assert "snapshots (eta, u_sigma, figures) at t = 68.6, 69.3, 70 s" in text
-    assert "sph -0.71 mm" in text and "dx <= 1.3 mm would" in text
+    assert "sph -0.71 mm" in text and "dx <= 1.3 mm would resolve it" in text
     assert "28.7" not in text

@@ -38,7 +38,7 @@ def film_line(cmp: xr.Dataset) -> str:
     return (f"  SPH run-up not resolved: the Boussinesq swash film at the still "
             f"shoreline is {film:.1f} mm thick; the SPH particles resolve films of "
             f"{need:.0f} mm ({FILM_LAYERS:g} dx) or more: dx <= "
-            f"{film / FILM_LAYERS:.1f} mm would")
+            f"{film / FILM_LAYERS:.1f} mm would resolve it")
 
 
 def metrics_table(cmp: xr.Dataset) -> str:
