@@ -196,11 +196,11 @@ contains
       ! wet cells with filter_order, against the 2 dx mode of the collocated grid
       mask = 0
       if (m%wetdry) mask = merge(1, 0, wet == 1 .and. s == 0.0_dp)
-      if (any(mask == 1)) call filter_state(m, eta, u, mask, 4)
+      if (any(mask == 1)) call filter_state(m, eta, u, mask, wet, 4)
       if (m%filter_every > 0) then
         if (mod(nstep, m%filter_every) == 0) then
           mask = merge(1, 0, wet == 1 .and. mask == 0)
-          if (any(mask == 1)) call filter_state(m, eta, u, mask, m%filter_order)
+          if (any(mask == 1)) call filter_state(m, eta, u, mask, wet, m%filter_order)
         end if
       end if
       call dispersion_mask(m, h, eta, wet, s)
@@ -216,14 +216,14 @@ contains
   end subroutine advance_model
 
   ! The Shapiro filter of one order on eta (even at walls) and u (odd) at the mask's cells.
-  pure subroutine filter_state(m, eta, u, mask, order)
+  pure subroutine filter_state(m, eta, u, mask, wet, order)
     type(model_t), intent(in) :: m
     real(dp), intent(inout) :: eta(m%n), u(m%n)
-    integer, intent(in) :: mask(m%n), order
+    integer, intent(in) :: mask(m%n), wet(m%n), order
     call shapiro_filter(m%n, eta, merge(1, PARITY_ONE_SIDED, m%wall_l), &
-                        merge(1, PARITY_ONE_SIDED, m%wall_r), mask, order)
+                        merge(1, PARITY_ONE_SIDED, m%wall_r), mask, wet, order)
     call shapiro_filter(m%n, u, merge(-1, PARITY_ONE_SIDED, m%wall_l), &
-                        merge(-1, PARITY_ONE_SIDED, m%wall_r), mask, order)
+                        merge(-1, PARITY_ONE_SIDED, m%wall_r), mask, wet, order)
   end subroutine filter_state
 
 end module bous_abm

@@ -9,32 +9,36 @@
 ! Mirror ghosts at walls keep the sum of eta (volume) exactly unchanged. It is
 ! applied at the cells of a mask (wet cells every filter_every steps, and every
 ! step in the swash zone, where the non-dispersive equations with centred
-! differences have no dissipation of their own); next to the shoreline the
-! stencil reads the values extrapolated into the dry cells (shoreline.f90).
+! differences have no dissipation of their own).
+! It is applied in flux form: (delta^2)^p f_i / 4^p = F_{i+1/2} - F_{i-1/2} with
+! F_{i+1/2} = (q_{i+1} - q_i) / 4^p, q = (delta^2)^(p-1) f (p = 2 or 4), which
+! is the point form above wherever every face is open. A face next to a dry cell
+! (shoreline.f90) carries no flux, as the mass equation's: the filter moves water
+! only between wet cells and so conserves it at a shoreline too, where the point
+! form would read the dry cell's extrapolated surface (not water) and, at a wall
+! whose end cell is dry, add water to its wet neighbour at every step.
 module bous_filter
   use pywrap_kinds, only: dp
   implicit none
   private
   public :: shapiro_filter
 
-  ! (delta^2)^2 and (delta^2)^4 over 2^4 and 2^8, offsets 0, 1, 2 (, 3, 4)
-  real(dp), parameter :: W4(0:2) = [6.0_dp, -4.0_dp, 1.0_dp] / 16.0_dp
-  real(dp), parameter :: W8(0:4) = [70.0_dp, -56.0_dp, 28.0_dp, -8.0_dp, 1.0_dp] / 256.0_dp
-
 contains
 
-  pure subroutine shapiro_filter(n, f, parity_l, parity_r, mask, order)
+  pure subroutine shapiro_filter(n, f, parity_l, parity_r, mask, wet, order)
     integer, intent(in) :: n, parity_l, parity_r, order
     real(dp), intent(inout) :: f(n)
     integer, intent(in) :: mask(n)   ! 1 where the filter applies
-    real(dp) :: g(-3:n+4), out(n), w(0:4)
+    integer, intent(in) :: wet(n)    ! 0 at dry cells: no flux across their faces
+    real(dp) :: g(-3:n+4), q(0:n+1), flux(0:n), w(0:3)
     integer :: i, k, half
     half = merge(4, 2, order == 8)
+    ! q = (delta^2)^(half-1) f from the weights of the binomial (delta^2)^(half-1)
     w = 0.0_dp
     if (half == 4) then
-      w = W8
+      w(0:3) = [-20.0_dp, 15.0_dp, -6.0_dp, 1.0_dp] / 256.0_dp
     else
-      w(0:2) = W4
+      w(0:1) = [-2.0_dp, 1.0_dp] / 16.0_dp
     end if
     g(1:n) = f
     ! ghosts: mirror with parity at walls, point-symmetric extension at open ends
@@ -50,15 +54,24 @@ contains
         g(n+k) = 2.0_dp * f(n) - f(n-k)
       end if
     end do
-    out = f
-    do i = 1, n
-      if (mask(i) == 0) cycle
-      out(i) = f(i) - w(0) * g(i)
-      do k = 1, half
-        out(i) = out(i) - w(k) * (g(i-k) + g(i+k))
+    do i = 0, n + 1
+      q(i) = w(0) * g(i)
+      do k = 1, half - 1
+        q(i) = q(i) + w(k) * (g(i-k) + g(i+k))
       end do
     end do
-    f = out
+    ! F_{i+1/2}; the faces beyond the ends are the mirrors' (or extensions')
+    do i = 0, n
+      flux(i) = q(i+1) - q(i)
+      if (i >= 1 .and. i <= n - 1) then
+        if (wet(i) == 0 .or. wet(i+1) == 0) flux(i) = 0.0_dp
+      end if
+    end do
+    do i = 1, n
+      if (mask(i) == 0) cycle
+      if (wet(i) == 0) cycle
+      f(i) = f(i) - (flux(i) - flux(i-1))
+    end do
   end subroutine shapiro_filter
 
 end module bous_filter
