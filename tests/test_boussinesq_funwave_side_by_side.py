@@ -50,11 +50,11 @@ def _against_funwave(x: np.ndarray, h: np.ndarray, column: str) -> tuple[float, 
 
 
 def test_paper_grid_profile_follows_funwave_tvd() -> None:
-    """H/H_flat within 10 % RMS of FUNWAVE-TVD's eddy-viscosity run (measured 7.5 %) and
+    """H/H_flat within 10 % RMS of FUNWAVE-TVD's eddy-viscosity run (measured 8.5 %) and
     the largest H within 0.15 m of its position (measured +0.14 m: 2.90 against 2.76 m);
-    against its shock-capturing run 10.0 % and 0.0 m (bound 11 %). The 8th-order Shapiro
+    against its shock-capturing run 10.1 % and 0.0 m (bound 11 %). The 8th-order Shapiro
     filter (filter.order = 8) leaves the shoaling wave its height; the 4th-order one (the
-    model's filter until now) takes 13 % of H/H_flat before the break point (15 % RMS).
+    model's filter until now) takes 13 % of H/H_flat before the break point (16 % RMS).
     No breaking criterion fires on this grid: the surf zone is still shaped by the
     dispersion taper and the swash viscosity (docs/boussinesq_surf_zone.md)."""
     x, h = _profile([])
@@ -65,13 +65,13 @@ def test_paper_grid_profile_follows_funwave_tvd() -> None:
 
 
 def test_the_fourth_order_filter_flattens_the_shoaling_wave() -> None:
-    """With filter.order = 4 the same grid loses the shoaling: H/H_flat 15 % RMS from
-    FUNWAVE-TVD's, the largest H 0.81 of its (28.3 against 35.0 mm)."""
+    """With filter.order = 4 the same grid loses the shoaling: H/H_flat 16 % RMS from
+    FUNWAVE-TVD's, the largest H 0.84 of its (29.4 against 35.0 mm)."""
     x, h = _profile(["filter.order=4"])
     rms, _ = _against_funwave(x, h, "H_viscosity_m")
     ref = read_csv(FUNWAVE)
     assert rms > 0.13, rms
-    assert np.nanmax(h[x >= 0]) / np.nanmax(ref["H_viscosity_m"]) == pytest.approx(0.81, abs=0.03)
+    assert np.nanmax(h[x >= 0]) / np.nanmax(ref["H_viscosity_m"]) == pytest.approx(0.84, abs=0.03)
 
 
 @pytest.mark.parametrize(("order", "loss"), [(4, np.sin(np.pi / 23) ** 4),

@@ -13,7 +13,8 @@
 ! It is applied in flux form: (delta^2)^p f_i / 4^p = F_{i+1/2} - F_{i-1/2} with
 ! F_{i+1/2} = (q_{i+1} - q_i) / 4^p, q = (delta^2)^(p-1) f (p = 2 or 4), which
 ! is the point form above wherever every face is open. A face next to a dry cell
-! (shoreline.f90) carries no flux, as the mass equation's: the filter moves water
+! (shoreline.f90) carries no flux (the mass flux of a dry cell is zero too,
+! equations.f90): the filter moves water
 ! only between wet cells and so conserves it at a shoreline too, where the point
 ! form would read the dry cell's extrapolated surface (not water) and, at a wall
 ! whose end cell is dry, add water to its wet neighbour at every step.
