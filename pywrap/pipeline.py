@@ -193,10 +193,11 @@ def _compare(out: Path, times: Sequence[float] | None, say) -> tuple:
     bous, sph = _read_pair(out)
     if times is not None:
         _check_times(times, float(min(bous.time.values[-1], sph.time.values[-1])))
-    irregular = _checked(lambda: sea.is_irregular(bous) and sea.is_irregular(sph), out)
+    irregular = _is_irregular(bous, sph, out)
     times = times or _default_times(bous, sph, irregular, out)
     cmp = _checked(lambda: cmp_mod.compare(bous, sph, times, match=matching.read(out)), out)
-    sea_stats = _sea_statistics(bous, sph, cmp, out) if irregular else None
+    sea_stats = (_checked(lambda: sea.sea_comparison(bous, sph, cmp), out) if irregular
+                 else None)
     if sea_stats is not None:
         cmp = cmp.merge(sea_stats)
         cmp.attrs.update(sea_stats.attrs)
@@ -222,11 +223,11 @@ def _default_times(bous: Any, sph: Any, irregular: bool, out: Path) -> Sequence[
     return _checked(lambda: sea.snapshot_times(bous, sph), out)
 
 
-def _sea_statistics(bous: Any, sph: Any, cmp: Any, out: Path) -> Any:
-    """The irregular-sea statistics of both models (pywrap.analysis.sea)."""
+def _is_irregular(bous: Any, sph: Any, out: Path) -> bool:
+    """Whether both models of a run folder ran an irregular sea (pywrap.analysis.sea)."""
     from .analysis import sea
 
-    return _checked(lambda: sea.sea_comparison(bous, sph, cmp), out)
+    return _checked(lambda: sea.is_irregular(bous) and sea.is_irregular(sph), out)
 
 
 def _figures(bous: Any, sph: Any, cmp: Any, out: Path) -> list[Path]:
@@ -734,10 +735,7 @@ def plot(out: str | os.PathLike[str], say: Say = print) -> list[Path]:
         cmp = pio.read_netcdf(folder / "comparison.nc")
     else:
         from .analysis import compare as cmp_mod
-        from .analysis import sea
-
-        irregular = _checked(lambda: sea.is_irregular(bous) and sea.is_irregular(sph), folder)
-        times = _default_times(bous, sph, irregular, folder)
+        times = _default_times(bous, sph, _is_irregular(bous, sph, folder), folder)
         cmp = _checked(lambda: cmp_mod.compare(bous, sph, times, match=matching.read(folder)),
                        folder)
     with hold(folder):  # not while a run writes the folder

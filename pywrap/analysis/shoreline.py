@@ -149,10 +149,11 @@ def swash_events(z: np.ndarray) -> np.ndarray:
     return np.array([z[a:b].max() for a, b in zip(up[:-1], up[1:], strict=True)])
 
 
-def swash_maxima(z: np.ndarray) -> np.ndarray:
-    """The swash events' maxima, or the series' maximum when it holds no whole event (one
-    period of a regular swash, as the regular comparison's one-period values read it)."""
-    peaks = swash_events(z)
+def swash_maxima(z: np.ndarray, events: np.ndarray | None = None) -> np.ndarray:
+    """The swash events' maxima (events, when swash_events(z) is already at hand), or the
+    series' maximum when it holds no whole event (one period of a regular swash, as the
+    regular comparison's one-period values read it)."""
+    peaks = swash_events(z) if events is None else events
     if peaks.size:
         return peaks
     z = np.asarray(z, dtype=float)
@@ -169,6 +170,7 @@ def runup_statistics(z: np.ndarray) -> Runup:
     z = z[np.isfinite(z)]
     if z.size == 0:
         return Runup(math.nan, math.nan, math.nan, math.nan, 0)
-    peaks = swash_maxima(z)
+    events = swash_events(z)
+    peaks = swash_maxima(z, events)
     return Runup(float(z.max()), float(np.quantile(peaks, 0.98)), float(z.mean()),
-                 float(z.max() - z.min()), int(swash_events(z).size))
+                 float(z.max() - z.min()), int(events.size))
